@@ -396,7 +396,7 @@ class StabilityChart:
     eq16 : TransitionCurves
         The perturbation curves of eq. (16) (exact for gamma = 0, small b).
     averaged_b : ndarray, shape (n,)
-        The averaging boundary of DESIGN.md 2b on ``grid_omega`` (asymptotic).
+        The averaging boundary of docs/hierarchy.md on ``grid_omega`` (asymptotic).
     """
 
     eta: float

@@ -120,7 +120,7 @@ def floquet_growth_rate(eta, omega, b, Omega, *, steps: int | None = None) -> Fl
 
     Examples
     --------
-    >>> r = floquet_growth_rate(0.005, 0.5, 0.1, 1.0)     # DESIGN.md: +0.019993
+    >>> r = floquet_growth_rate(0.005, 0.5, 0.1, 1.0)     # docs/hierarchy.md: +0.019993
     >>> round(float(r.growth_rate), 5)
     0.01999
     >>> round(float(floquet_growth_rate(0.005, 0.5, 0.0, 1.0).growth_rate), 6)   # b = 0: -eta

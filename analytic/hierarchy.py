@@ -336,7 +336,7 @@ def hierarchy_growth_rate(
 
     Examples
     --------
-    >>> r = hierarchy_growth_rate(0.005, 0.5, 0.1, 1.0, 0.1)     # DESIGN.md: +0.017616
+    >>> r = hierarchy_growth_rate(0.005, 0.5, 0.1, 1.0, 0.1)     # docs/hierarchy.md: +0.017616
     >>> round(r.growth_rate, 6), r.converged, r.truncation
     (0.017616, True, 15)
     """

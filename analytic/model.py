@@ -39,7 +39,7 @@ class SectionModel:
 
     Erratum: the printed eq. (7) repeats the expression of :math:`\varepsilon_1` for
     :math:`\varepsilon_3`.  The forcing amplitude that eq. (5) actually gives, implemented here,
-    is :math:`\varepsilon_3 = \lambda\alpha g m_p L_1\sin\theta_0 / J` (``../shared/DESIGN.md``).
+    is :math:`\varepsilon_3 = \lambda\alpha g m_p L_1\sin\theta_0 / J` (docs/model.md).
 
     Parameters
     ----------
@@ -178,12 +178,17 @@ class SectionModel:
             return math.inf
         return b / per_person
 
+    @property
+    def lever_arm(self) -> float:
+        """``L1 sin(theta0)`` [m]: the deck centre's lateral displacement per radian of ``th``."""
+        return self.L1 * math.sin(self.theta0)
+
     def lateral_displacement(self, theta: float) -> float:
         """Lateral displacement of the deck centre [m] for a cable rotation theta [rad].
 
         To first order, x_C = L1 sin(theta0) theta (from the kinetic energy, eq. 3).
         """
-        return self.L1 * math.sin(self.theta0) * theta
+        return self.lever_arm * theta
 
     def with_crowd(self, N_p: float) -> SectionModel:
         """The same bridge with ``N_p`` pedestrians."""

@@ -109,7 +109,7 @@ def growth_rate(
 
     Examples
     --------
-    >>> r = growth_rate(0.005, 0.5, 0.1, 1.0, 0.5)       # DESIGN.md: -0.000171
+    >>> r = growth_rate(0.005, 0.5, 0.1, 1.0, 0.5)       # docs/hierarchy.md: -0.000171
     >>> round(r.growth_rate, 6), r.stable, r.method
     (-0.000171, True, 'hierarchy')
     >>> growth_rate(0.005, 0.5, 0.1, 1.0, 0.0).method

@@ -10,9 +10,11 @@ them go through the same estimator (:func:`sdesim.estimators.plain_estimate`). N
 renormalisation: at the benchmark point ``E[Q]`` stays far from overflow over T = 1000.
 
 Each one is written the way a user of that tool would write it first: Euler-Maruyama with
-per-step normals (jax ``lax.scan``, numba ``prange``, numpy), diffrax's ``diffeqsolve``
-(Euler and ShARK, with a virtual Brownian tree or an unsafe Brownian path), and a numba
-Strang-split loop (the default scheme's step, for a like-for-like compiled-loop comparison).
+per-step normals (jax ``lax.scan`` on the same devices as sdesim, numba ``prange``, numpy),
+diffrax's ``diffeqsolve`` (Euler and ShARK, with a virtual Brownian tree or an unsafe Brownian
+path), and a numba Strang-split loop (the Gaussian split step, for a like-for-like
+compiled-loop comparison).  One more is the figure for sdesim to approach: the plain-jax
+Euler loop with three-point increments from raw bits and a polynomial cosine.
 Extra dependencies: ``pip install .[bench]`` (numba, diffrax).
 """
 
@@ -40,26 +42,45 @@ def _batch_sum(q: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- plain jax
 
 
-def jax_scan_em(paths: int, t_end: int, dt: float, dtype: str = "float64", seed: int = 0):
-    """A plain ``lax.scan`` Euler-Maruyama loop with one ``jax.random.normal`` per step.
+def _on_devices(per_device, paths: int, devices: int):
+    """``per_device(key, n) -> (T + 1, n)`` run on ``devices`` CPU devices by ``shard_map``,
+    each on its own ``paths / devices`` paths (a user's first scale-out)."""
+    from jax.sharding import Mesh
+    from jax.sharding import PartitionSpec as P
 
-    Returns a compiled function ``run() -> (T + 1, paths)`` array of Q (call it once to
-    compile, then time it).
+    devs = jax.devices()[:devices]
+    n = paths // len(devs)
+    mesh = Mesh(np.asarray(devs), ("p",))
+
+    def body(ids):
+        return per_device(jax.random.fold_in(jax.random.key(0), ids[0]), n)
+
+    run = jax.jit(
+        jax.shard_map(body, mesh=mesh, in_specs=P("p"), out_specs=P(None, "p"), check_vma=False)
+    )
+    ids = jnp.arange(len(devs), dtype=jnp.uint32)
+    return lambda: run(ids)
+
+
+def jax_scan_em(paths: int, t_end: int, dt: float, dtype: str = "float64", devices: int = 1):
+    """A plain ``lax.scan`` Euler-Maruyama loop with one ``jax.random.normal`` per step, its paths
+    split over ``devices`` CPU devices.
+
+    Returns ``run() -> (T + 1, paths)`` array of Q (call it once to compile, then time it).
     """
     p = POINT
     steps = round(1.0 / dt)
 
-    def run():
-        key = jax.random.key(seed)
+    def per_device(key, n):
         k0, k1 = jax.random.split(key)
         dty = jnp.dtype(dtype)
-        psi = jax.random.uniform(k0, (paths,), dtype=dty, maxval=2 * math.pi)
-        th = jnp.ones((paths,), dty)
-        v = jnp.zeros((paths,), dty)
+        psi = jax.random.uniform(k0, (n,), dtype=dty, maxval=2 * math.pi)
+        th = jnp.ones((n,), dty)
+        v = jnp.zeros((n,), dty)
 
-        def step(carry, n):
+        def step(carry, i):
             th, v, psi = carry
-            z = jax.random.normal(jax.random.fold_in(k1, n), (paths,), dtype=dty)
+            z = jax.random.normal(jax.random.fold_in(k1, i), (n,), dtype=dty)
             acc = -p["eta"] * v - p["omega"] ** 2 * (1 + p["b"] * jnp.cos(psi)) * th
             return (
                 th + dt * v,
@@ -73,9 +94,59 @@ def jax_scan_em(paths: int, t_end: int, dt: float, dtype: str = "float64", seed:
             return carry, th * th + th * v + v * v
 
         _, qs = jax.lax.scan(save, (th, v, psi), jnp.arange(t_end))
-        return jnp.concatenate([jnp.ones((1, paths), dty), qs])
+        return jnp.concatenate([jnp.ones((1, n), dty), qs])
 
-    return jax.jit(run)
+    return _on_devices(per_device, paths, devices)
+
+
+def _poly_cos(x):
+    """``cos x`` to float64 round-off: reduce to ``r`` in ``[-pi, pi]``, then the Taylor
+    polynomial of degree 30 in ``r`` (remainder ``pi^32 / 32! < 1e-18``), by Horner in ``r^2``."""
+    r = x - (2 * math.pi) * jnp.round(x / (2 * math.pi))
+    u = r * r
+    acc = jnp.ones_like(u) * ((-1) ** 15 / math.factorial(30))
+    for k in range(14, -1, -1):
+        acc = acc * u + (-1) ** k / math.factorial(2 * k)
+    return acc
+
+
+def jax_scan_em_three_point(
+    paths: int, t_end: int, dt: float, dtype: str = "float64", devices: int = 1
+):
+    """The plain-jax loop at its cheapest: Euler-Maruyama on ``(th, th', psi)`` with three-point
+    increments from ``jax.random.bits`` (16 bits a step, one draw per save interval) and a
+    polynomial cosine, its paths split over ``devices`` CPU devices.  ``run() -> (T + 1, paths)``.
+    """
+    p = POINT
+    steps = round(1.0 / dt)
+    a = math.sqrt(3.0)
+    thr = 10923  # P(+-a) = thr / 2^16, ~1/6
+
+    def per_device(key, n):
+        k0, k1 = jax.random.split(key)
+        dty = jnp.dtype(dtype)
+        psi = jax.random.uniform(k0, (n,), dtype=dty, maxval=2 * math.pi)
+        th = jnp.ones((n,), dty)
+        v = jnp.zeros((n,), dty)
+        sd = p["gamma"] * math.sqrt(dt) * a
+
+        def step(carry, u):
+            th, v, psi = carry
+            xi = (u >= 65536 - thr).astype(dty) - (u < thr).astype(dty)
+            acc = -p["eta"] * v - p["omega"] ** 2 * (1 + p["b"] * _poly_cos(psi)) * th
+            return (th + dt * v, v + dt * acc, psi + p["Omega"] * dt + sd * xi), None
+
+        def save(carry, j):
+            bits = jax.random.bits(jax.random.fold_in(k1, j), ((steps + 1) // 2, n), jnp.uint32)
+            u = jnp.concatenate([bits & 0xFFFF, bits >> 16])[:steps]
+            carry, _ = jax.lax.scan(step, carry, u)
+            th, v, _ = carry
+            return carry, th * th + th * v + v * v
+
+        _, qs = jax.lax.scan(save, (th, v, psi), jnp.arange(t_end))
+        return jnp.concatenate([jnp.ones((1, n), dty), qs])
+
+    return _on_devices(per_device, paths, devices)
 
 
 # --------------------------------------------------------------------------- diffrax

@@ -34,13 +34,19 @@ sys.path.insert(0, str(HERE.parent))
 
 import analytic  # noqa: E402
 from benchmarks import baselines as B  # noqa: E402
-from sdesim import ensemble as _ens  # noqa: E402
 from sdesim import scheme_growth_rate, simulate_batch  # noqa: E402
+from sdesim.driver import clear_cache  # noqa: E402
 from sdesim.estimators import harmonics, plain_estimate  # noqa: E402
 
 PT = (0.005, 0.5, 0.1, 1.0, 0.5)
 TOL = 2e-4
-RESULTS: dict = {"throughput": [], "work_precision": [], "hierarchy": [], "ideas": []}
+RESULTS: dict = {
+    "throughput": [],
+    "work_precision": [],
+    "hierarchy": [],
+    "ideas": [],
+    "headline": {},
+}
 
 
 def cpu() -> float:
@@ -117,7 +123,7 @@ def record(tool, paths, t_end, dt, dtype, wall, cpu_s, compile_s, rate=None, hw=
     return row
 
 
-def sdesim_run(scheme, paths, t_end, dt, dtype, devices):
+def sdesim_run(scheme, paths, t_end, dt, dtype, devices, **kw):
     kw = dict(
         paths=paths,
         t_end=float(t_end),
@@ -127,22 +133,20 @@ def sdesim_run(scheme, paths, t_end, dt, dtype, devices):
         dtype=dtype,
         progress=False,
         devices=devices,
+        chunk=max(4096, paths),
+        **kw,
     )
     return lambda: simulate_batch([PT], **kw)[0]
 
 
-def bench_sdesim(scheme, sizes, dt, dtype, devices, label):
-    warm = None
+def bench_sdesim(scheme, sizes, dt, dtype, devices, label, **kw):
     rows = []
     for paths, t_end in sizes:
-        fn = sdesim_run(scheme, paths, t_end, dt, dtype, devices)
-        _, w0, _ = timed(fn)  # first call: compiles (the chunk program is cached by its spec)
+        fn = sdesim_run(scheme, paths, t_end, dt, dtype, devices, **kw)
+        r0, w0, _ = timed(fn)  # first call compiles (the chunk program is cached by its spec)
         r, w, c = timed(fn)
-        warm = max(0.0, w0 - w) if warm is None else warm
         rows.append(
-            record(
-                label, paths, t_end, dt, dtype, w, c, max(0.0, w0 - w), r.growth_rate, r.half_width
-            )
+            record(label, paths, t_end, dt, dtype, w, c, r0.compile_s, r.growth_rate, r.half_width)
         )
     return rows
 
@@ -168,11 +172,21 @@ def throughput(quick: bool):
         with jax.enable_x64(dtype == "float64"):
             bench_sdesim("default", big, dt, dtype, None, f"sdesim default ({ndev} devices)")
             bench_sdesim("default", big[:1], dt, dtype, 1, "sdesim default (1 device)")
+            bench_sdesim(
+                "strang", big, dt, dtype, None, f"sdesim strang, gaussian ({ndev} devices)"
+            )
             bench_sdesim("euler", big, dt, dtype, None, f"sdesim euler ({ndev} devices)")
             bench_sdesim("milstein", big, dt, dtype, None, f"sdesim milstein ({ndev} devices)")
             bench_peer(
-                "jax lax.scan EM (1 device)",
-                lambda n, t, h, d: B.jax_scan_em(n, t, h, d),
+                f"jax lax.scan EM ({ndev} devices)",
+                lambda n, t, h, d: B.jax_scan_em(n, t, h, d, devices=ndev),
+                big,
+                dt,
+                dtype,
+            )
+            bench_peer(
+                f"jax lax.scan EM, three-point, poly cos ({ndev} devices)",
+                lambda n, t, h, d: B.jax_scan_em_three_point(n, t, h, d, devices=ndev),
                 big,
                 dt,
                 dtype,
@@ -212,33 +226,32 @@ def throughput(quick: bool):
 
 
 def ideas(quick: bool):
-    """The PRNG implementation: measured, not adopted (it changes every realisation)."""
+    """Other costs the profile showed: measured, not adopted (see the table's notes)."""
     print("ideas", flush=True)
-    t_end = 100 if quick else 1000
-    for impl in ["threefry2x32", "rbg", "unsafe_rbg"]:
-        jax.config.update("jax_default_prng_impl", impl)
-        _ens._compiled.cache_clear()
-        jax.clear_caches()
-        try:
-            with jax.enable_x64(True):
-                fn = sdesim_run("default", 4096, t_end, 0.05, "float64", None)
-                _, w0, _ = timed(fn)
-                r, w, c = timed(fn)
-            RESULTS["ideas"].append(
-                dict(
-                    idea=f"prng {impl}",
-                    path_steps_per_s=4096 * t_end * 20 / w,
-                    rate=r.growth_rate,
-                    half_width=r.half_width,
-                )
+    t_end = 100 if quick else 250
+    n = 16384
+    base = None
+    for idea, kw in [
+        ("default, as adopted (save every 1)", {}),
+        ("fewer saves: save every 5", {"save_every": 5.0}),
+        ("save every 0.25", {"save_every": 0.25}),
+    ]:
+        with jax.enable_x64(True):
+            fn = sdesim_run("default", n, t_end, 0.05, "float64", None, **kw)
+            timed(fn)
+            r, w, c = timed(fn)
+        speed = n * t_end * 20 / w
+        base = base or speed
+        RESULTS["ideas"].append(
+            dict(
+                idea=idea,
+                path_steps_per_s=speed,
+                ratio=speed / base,
+                rate=r.growth_rate,
+                half_width=r.half_width,
             )
-            print(
-                f"  prng {impl}: {4096 * t_end * 20 / w:.3g} path-steps/s, rate {r.growth_rate:.3g}"
-            )
-        finally:
-            jax.config.update("jax_default_prng_impl", "threefry2x32")
-    _ens._compiled.cache_clear()
-    jax.clear_caches()
+        )
+        print(f"  {idea}: {speed:.3g} path-steps/s ({speed / base:.2f}x), rate {r.growth_rate:.3g}")
 
 
 def work_precision(quick: bool):
@@ -265,7 +278,7 @@ def work_precision(quick: bool):
     def bias(kind, h):
         key = (kind, round(h, 12))
         if key not in bias_cache:
-            if kind in ("default", "euler"):
+            if kind in ("default", "strang", "euler"):
                 bias_cache[key] = scheme_growth_rate(kind, *PT, h) - hier
             else:  # shark, fitted power law from b = 0 runs
                 bias_cache[key] = shark_bias(h)
@@ -289,12 +302,13 @@ def work_precision(quick: bool):
 
     kinds = {
         "sdesim default": "default",
+        "sdesim strang": "strang",
         "sdesim euler": "euler",
         "sdesim milstein": "euler",
         "jax lax.scan EM": "euler",
         "numba prange EM": "euler",
         "numpy loop EM": "euler",
-        "numba prange Strang split": "default",
+        "numba prange Strang split": "strang",
         "diffrax euler unsafe": "euler",
         "diffrax euler vbt": "euler",
         "diffrax shark unsafe": "shark",
@@ -328,28 +342,44 @@ def work_precision(quick: bool):
             )
         )
         print(f"  {tool:34s} {t:10.3g} s at h={h:.3g}, N={n}, |bias|={b:.2g}")
-    # direct check of the default at its own choice
-    d = next(r for r in RESULTS["work_precision"] if r["tool"] == ref["tool"])
-    if not quick and d["time_s"] < 120:
-        fn = sdesim_run("default", d["paths"], 1000, d["dt"], "float64", None)
+    measured_work_precision(next(r for r in RESULTS["work_precision"] if r["tool"] == ref["tool"]))
+
+
+def measured_work_precision(plan: dict) -> None:
+    """The headline, measured: a user's real runs of ``simulate`` at the extrapolation's step,
+    from a cold cache (compilation counted), doubling the paths until ``|rate - hierarchy| +
+    half-width <= TOL`` (at most four runs); the time is the sum of the runs."""
+    hier = analytic.growth_rate(*PT).growth_rate
+    clear_cache()
+    total, paths, tries, err, r = 0.0, plan["paths"], 0, math.inf, None
+    while err > TOL and tries < 4:
         with jax.enable_x64(True):
-            _, w0, _ = timed(fn)
-            r, w, c = timed(fn)
-        err = abs(r.growth_rate - hier) + r.half_width
-        RESULTS["work_precision"].append(
-            dict(
-                tool=ref["tool"] + " (direct run)",
-                time_s=w,
-                dt=d["dt"],
-                paths=d["paths"],
-                bias=abs(r.growth_rate - hier),
-                half_width=r.half_width,
-                how="measured",
-                err=err,
-                cpu_over_wall=c / w,
+            r, w, c = timed(
+                lambda n=paths: simulate_batch(
+                    [PT], paths=n, t_end=1000.0, dt=plan["dt"], progress=False, chunk=n
+                )[0]
             )
+        total, tries = total + w, tries + 1
+        err = abs(r.growth_rate - hier) + r.half_width
+        print(f"  measured: {paths} paths at h = {plan['dt']:.3g}: {w:.3g} s, error {err:.3g}")
+        if err > TOL:
+            paths *= 2
+    assert r is not None
+    RESULTS["work_precision"].append(
+        dict(
+            tool="sdesim default (direct runs)",
+            time_s=total,
+            dt=plan["dt"],
+            paths=r.paths,
+            bias=abs(r.growth_rate - hier),
+            half_width=r.half_width,
+            how="measured" if err <= TOL else f"measured, {TOL:g} not reached",
+            err=err,
+            runs=tries,
+            compile_s=r.compile_s,
+            estimator=r.estimator,
         )
-        print(f"  direct: {w:.3g} s, |rate - hier| + hw = {err:.3g}")
+    )
 
 
 def _shark_b0(h):
@@ -514,6 +544,40 @@ def hierarchy(quick: bool):
         print(f"  Figs. 2-6: {t5:.3g} s, cpu/wall {c5 / t5:.2f}")
 
 
+def headline() -> dict:
+    """The issue's figures, from this run's rows: the default against its two baselines."""
+    rows = [r for r in RESULTS["throughput"] if r["dtype"] == "float64"]
+    if not rows:
+        return {}
+    n = max(r["paths"] for r in rows)
+
+    def speed(prefix: str) -> float:
+        hit = [
+            r
+            for r in rows
+            if r["tool"].startswith(prefix) and r["paths"] == n and "1 device" not in r["tool"]
+        ]
+        return hit[0]["path_steps_per_s"] if hit else float("nan")
+
+    h = dict(
+        paths=n,
+        default=speed("sdesim default"),
+        numba=speed("numba prange EM"),
+        jax_3pt=speed("jax lax.scan EM, three-point"),
+    )
+    h["vs_numba"] = h["default"] / h["numba"]
+    h["vs_jax_3pt"] = h["default"] / h["jax_3pt"]
+    wp = [r for r in RESULTS["work_precision"] if r["how"].startswith("measured")]
+    if wp:
+        h.update(
+            work_precision_s=wp[-1]["time_s"],
+            work_precision_err=wp[-1]["err"],
+            work_precision_runs=wp[-1]["runs"],
+        )
+    RESULTS["headline"] = h
+    return h
+
+
 def write_md(path: Path, quick: bool):
     m = RESULTS["machine"]
     L = [
@@ -528,6 +592,24 @@ def write_md(path: Path, quick: bool):
         "(compilation apart); ratio = this row / `sdesim default` on all devices, same dtype "
         "and paths.",
         "",
+    ]
+    h = headline()
+    if h:
+        L += [
+            "Headline (float64, all devices, the largest ensemble; every figure from this run):",
+            "",
+            f"- default scheme: {h['default']:.3g} path-steps/s; numba prange EM "
+            f"{h['numba']:.3g} ({h['vs_numba']:.2f}x); plain-jax three-point EM with a "
+            f"polynomial cos {h['jax_3pt']:.3g} ({h['vs_jax_3pt']:.2f}x)",
+        ]
+        if "work_precision_s" in h:
+            L.append(
+                f"- work-precision to {TOL:g} at the benchmark point, measured: "
+                f"{h['work_precision_s']:.3g} s ({h['work_precision_runs']} run(s), compilation "
+                f"included), error reached {h['work_precision_err']:.3g}"
+            )
+        L.append("")
+    L += [
         "| tool | dtype | paths | T | path-steps/s | vs default | CPU/wall | compile s |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -560,8 +642,8 @@ def write_md(path: Path, quick: bool):
         "",
         "Work-precision: wall time to |rate - hierarchy| + CI half-width <= 2e-4 at T = 1000 "
         f"(hierarchy {analytic.growth_rate(*PT).growth_rate:.6g}); "
-        "extrapolated from the throughput above and each scheme's bias (see run.py), except "
-        "the row marked measured.",
+        "the rows marked extrapolated are computed from the throughput above and each scheme's "
+        "exact discrete bias (see run.py), not run; the row marked measured is real runs.",
         "",
         "| tool | time s | vs default | h | paths | bias | half-width | how |",
         "|---|---|---|---|---|---|---|---|",
@@ -597,13 +679,16 @@ def write_md(path: Path, quick: bool):
     if RESULTS["ideas"]:
         L += [
             "",
-            "Ideas measured (not adopted):",
+            "Ideas measured (16384 paths, float64, all devices; the first row is what was adopted):",
             "",
-            "| idea | path-steps/s | rate |",
-            "|---|---|---|",
+            "| idea | path-steps/s | vs adopted | rate |",
+            "|---|---|---|---|",
         ]
         for r in RESULTS["ideas"]:
-            L.append(f"| {r['idea']} | {r['path_steps_per_s']:.3g} | {r['rate']:.3g} |")
+            L.append(
+                f"| {r['idea']} | {r['path_steps_per_s']:.3g} | {r['ratio']:.2f} | "
+                f"{r['rate']:.3g} |"
+            )
     path.write_text("\n".join(L) + "\n")
 
 
@@ -625,6 +710,7 @@ def main() -> None:
         if name not in a.skip:
             fn(a.quick)
     RESULTS["total_s"] = time.perf_counter() - t0
+    headline()
     a.out.mkdir(parents=True, exist_ok=True)
     (a.out / "results.json").write_text(json.dumps(RESULTS, indent=1, default=float))
     write_md(a.out / "RESULTS.md", a.quick)

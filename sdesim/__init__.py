@@ -1,8 +1,9 @@
 """Monte Carlo half: jax ensembles of the footbridge pendulum with a randomly drifting phase.
 
-Public names are re-exported here; the modules behind them are :mod:`sdesim.schemes` (one-step
-maps), :mod:`sdesim.noise` (Brownian increments by global path index), :mod:`sdesim.ensemble`
-(the chunked, jit-compiled driver), :mod:`sdesim.estimators` (growth rate and interval),
+Public names are re-exported here; the modules behind them are :mod:`sdesim.model` (eqs. 6 and
+8 written once), :mod:`sdesim.schemes` (one-step maps), :mod:`sdesim.noise` (increments by
+global path index: Gaussian or three-point), :mod:`sdesim.driver` (the chunked, jit-compiled
+driver and its :class:`EnsembleConfig`), :mod:`sdesim.estimators` (growth rate and interval),
 :mod:`sdesim.discrete` (a scheme's exact discrete growth rate), :mod:`sdesim.validate` (the
 cross-check against the analytic half), :mod:`sdesim.response` (a bridge's forced response in
 mm), :mod:`sdesim.runs` (saved runs) and :mod:`sdesim.reproduce` (the paper's figures; not
@@ -10,13 +11,13 @@ imported here, it loads matplotlib).  The command line is :mod:`sdesim.cli`.
 """
 
 from sdesim.discrete import scheme_growth_rate, step_matrix
-from sdesim.ensemble import (
+from sdesim.driver import (
     MAX_PHASE_STEP,
+    EnsembleConfig,
     ForcedResponse,
     SimulationOverflowError,
     SimulationResult,
     forced_response,
-    lateral_displacement_mm,
     simulate,
     simulate_batch,
 )
@@ -30,6 +31,8 @@ from sdesim.estimators import (
     plain_estimate,
     tail_diagnostics,
 )
+from sdesim.model import lateral_displacement_mm, q_form, synchronised_gamma
+from sdesim.noise import NOISES, GaussianNoise, ThreePointNoise
 from sdesim.response import BridgeResponse, bridge_response  # noqa: E402
 from sdesim.runs import load_run, plot_run, save_run  # noqa: E402
 from sdesim.schemes import (
@@ -38,8 +41,10 @@ from sdesim.schemes import (
     Milstein,
     Params,
     Scheme,
+    StrangRotor,
     StrangSplit,
     get_scheme,
+    resolve,
 )
 from sdesim.validate import DEFAULT_POINTS, PointCheck, validate  # noqa: E402
 
@@ -53,7 +58,15 @@ __all__ = [
     "save_run",
     "validate",
     "MAX_PHASE_STEP",
+    "NOISES",
     "SCHEMES",
+    "EnsembleConfig",
+    "GaussianNoise",
+    "ThreePointNoise",
+    "StrangRotor",
+    "q_form",
+    "resolve",
+    "synchronised_gamma",
     "EulerMaruyama",
     "ForcedResponse",
     "GrowthRateEstimate",

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from analytic._validate import ParameterError
+from sdesim.schemes import NOISE_CHOICES, SCHEME_CHOICES
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
@@ -71,7 +72,18 @@ def _add_mc(p: argparse.ArgumentParser) -> None:
     p.add_argument("--paths", type=int, default=4096, help="sample paths >= 2 (4096)")
     p.add_argument("--t-end", type=_float("t-end"), default=1000.0, help="end time > 0 (1000)")
     p.add_argument("--dt", type=_float("dt"), default=0.05, help="time step (0.05)")
-    p.add_argument("--scheme", choices=("default", "euler", "milstein"), default="default")
+    p.add_argument(
+        "--scheme",
+        choices=SCHEME_CHOICES,
+        default="default",
+        help="default: strang-3pt for gamma > 0, yoshida4 at gamma = 0 (docs/schemes.md)",
+    )
+    p.add_argument(
+        "--noise",
+        choices=NOISE_CHOICES,
+        default="auto",
+        help="law of the phase increments; auto: the scheme's own (three-point for default)",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed >= 0 (0)")
 
 
@@ -281,7 +293,13 @@ def _run_summary(r: Any) -> dict[str, Any]:
     """The JSON contract of ``simulate`` (the same fields a saved run carries)."""
     from sdesim.runs import run_result, run_settings
 
-    out = {**run_result(r), **run_settings(r), "runtime_s": r.runtime_s}
+    out = {
+        **run_result(r),
+        **run_settings(r),
+        "runtime_s": r.runtime_s,
+        "compile_s": r.compile_s,
+        "path_steps_per_s": r.path_steps_per_s,
+    }
     if r.forced is not None:
         out["forced_rms_theta_final"] = float(r.forced.rms_theta[-1])
         out["eps3"] = r.forced.eps3
@@ -303,6 +321,7 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
         t_end=a.t_end,
         dt=a.dt,
         scheme=a.scheme,
+        noise=a.noise,
         estimator=a.estimator,
         seed=a.seed,
         forced=a.forced,
@@ -329,8 +348,13 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
             f"growth rate {r.growth_rate:+.6g}  95% [{r.ci95[0]:+.6g}, {r.ci95[1]:+.6g}]  {verdict}"
         )
         print(
-            f"  {r.paths} paths, T = {r.t_end:g}, dt = {r.dt:g}, scheme {r.scheme}, estimator "
-            f"{r.estimator} ({r.estimator_reason}), seed {r.seed}"
+            f"  {r.paths} paths, T = {r.t_end:g}, dt = {r.dt:g}, scheme {r.scheme} "
+            f"({r.variant}, {r.noise} noise), estimator {r.estimator} ({r.estimator_reason}), "
+            f"seed {r.seed}"
+        )
+        print(
+            f"  {r.runtime_s:.3g} s ({r.compile_s:.2g} s compiling), "
+            f"{r.path_steps_per_s:.3g} path-steps/s"
         )
         print(f"  analytic ({ref.method}): {ref.growth_rate:+.6g}")
         if r.forced is not None:
@@ -352,6 +376,7 @@ def _cmd_validate(a: argparse.Namespace) -> dict[str, Any]:
         t_end=a.t_end,
         dt=a.dt,
         scheme=a.scheme,
+        noise=a.noise,
         seed=a.seed,
         progress=not quiet,
         say=None if quiet else (lambda m: print(m, file=sys.stderr)),
@@ -362,6 +387,7 @@ def _cmd_validate(a: argparse.Namespace) -> dict[str, Any]:
         "t_end": a.t_end,
         "dt": a.dt,
         "scheme": a.scheme,
+        "noise": a.noise,
         "seed": a.seed,
         "verdicts": {
             v: sum(c.verdict == v for c in checks) for v in ("agree", "undecided", "disagree")

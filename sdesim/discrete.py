@@ -1,21 +1,27 @@
 """A scheme's own exact growth rate: the Fourier-mode recursion of its second moments.
 
-Given the phase ``psi_e`` that a step sees, one step of :class:`~sdesim.schemes.EulerMaruyama`
-or :class:`~sdesim.schemes.StrangSplit` is a linear map ``(th, th') -> M(psi_e) (th, th')``
-(for ``eps3 = 0``), so ``X = (th^2, th th', th'^2)`` maps by a 3x3 matrix ``S(psi_e)``, a
-trigonometric polynomial of degree ``<= 4`` in ``psi_e``: ``S = sum_j S_j exp(i j psi_e)``.
-The phase is exact in law: ``psi_e = psi_n + Omega a h + gamma dW_1``, ``psi_{n+1} = psi_e +
-Omega (1 - a) h + gamma dW_2`` with ``a`` the scheme's ``eval_fraction``. Hence the modes
-``U_k^n = E[exp(i k psi_n) X_n]`` obey exactly::
+Given the phase ``psi_e`` that a step sees, one step of the schemes with an ``eval_fraction``
+(:class:`~sdesim.schemes.EulerMaruyama`, :class:`~sdesim.schemes.StrangSplit`,
+:class:`~sdesim.schemes.StrangRotor`, and :class:`~sdesim.schemes.DeterministicPhaseSplit`
+at gamma = 0) is a linear map ``(th, th') -> M(psi_e) (th, th')`` (for ``eps3 = 0``), so
+``X = (th^2, th th', th'^2)`` maps by a 3x3 matrix ``S(psi_e)``, a trigonometric polynomial
+in ``psi_e`` of degree ``2 phase_degree``: ``S = sum_j S_j exp(i j psi_e)``.  The phase moves
+by ``psi_e = psi_n + Omega a h + gamma dW_1``, ``psi_{n+1} = psi_e + Omega (1 - a) h +
+gamma dW_2`` with ``a`` the scheme's ``eval_fraction`` and ``dW`` drawn from the run's noise
+law. Hence the modes ``U_k^n = E[exp(i k psi_n) X_n]`` obey exactly::
 
     U_k^{n+1} = f_k((1 - a) h) sum_j S_j f_{k+j}(a h) U_{k+j}^n,
-    f_m(tau) = exp(i m Omega tau - m^2 gamma^2 tau / 2),
+    f_m(tau) = exp(i m Omega tau) phi(m gamma sqrt(tau)),
 
-the discrete twin of the moment hierarchy (DESIGN.md, section 2). Truncated at ``|k| <= K``,
+with ``phi`` the characteristic function of the unit increment (``exp(-u^2/2)`` for Gaussian
+noise, ``1 - 2p + 2p cos(a u)`` for the three-point law of :mod:`sdesim.noise`): the discrete
+twin of the moment hierarchy (docs/hierarchy.md). Truncated at ``|k| <= K``,
 the scheme's growth rate of ``E[Q]`` is ``log(spectral radius) / h``. The Monte Carlo ensemble
 of that scheme must match it within its interval, whatever the step's bias, and it must approach
 the hierarchy's rate as ``h -> 0`` at the scheme's weak order: the tests use it for both.
 Milstein's state carries ``z`` off the unit circle, so it has no such closed recursion here.
+The three-point law enters only through ``phi``, so the recursion gives the exact bias of the
+cheap noise, free of Monte Carlo error.
 """
 
 from __future__ import annotations
@@ -25,11 +31,10 @@ import jax.numpy as jnp
 import numpy as np
 
 from analytic._validate import ParameterError, check_int, check_positive, check_real
-from sdesim.schemes import Params, Scheme, get_scheme
+from sdesim.noise import GaussianNoise, Noise
+from sdesim.schemes import Params, Scheme, resolve
 
 __all__ = ["step_matrix", "scheme_growth_rate"]
-
-_SAMPLES = 16  # > 2 * 4 + 1: enough angles to get the degree-4 Fourier coefficients exactly
 
 
 def step_matrix(
@@ -51,11 +56,11 @@ def step_matrix(
     -------
     ndarray, shape ``psi_e.shape + (2, 2)``.
     """
-    sch = get_scheme(scheme)
+    sch, _ = resolve(scheme, "auto", gamma)
     if sch.eval_fraction is None:
         raise ParameterError(
             f"scheme = {sch.name!r} has no exact discrete rate: its state "
-            "does not carry the exact phase (use 'default' or 'euler')"
+            "does not carry the exact phase (use 'default', 'strang', 'strang-3pt' or 'euler')"
         )
     with jax.enable_x64(True):
         params = Params(*(jnp.float64(p) for p in (eta, omega, b, Omega, gamma, 0.0)))
@@ -95,18 +100,22 @@ def scheme_growth_rate(
     dt: float,
     *,
     modes: int = 30,
+    noise: str | Noise = "auto",
 ) -> float:
     """Exact growth rate of ``E[Q]`` for the discrete scheme with step ``dt``.
 
     Parameters
     ----------
-    scheme : ``'default'`` or ``'euler'`` (or the scheme object).
+    scheme : ``'default'`` (resolved as the ensemble resolves it:
+        :func:`sdesim.schemes.resolve`), ``'strang'``, ``'strang-3pt'``, ``'euler'``,
+        ``'yoshida4'`` (gamma = 0), or the scheme object.
     eta, omega, b, Omega, gamma : parameters of eq. (8) (model units, see
         :class:`~sdesim.schemes.Params`).
     dt : time step.
     modes : truncation ``K`` of the Fourier modes, ``|k| <= K`` (matrix of size
         ``3 (2 K + 1)``). As for the hierarchy, convergence is fast for ``gamma > 0``; at
-        ``gamma = 0`` the truncation can hold spurious modes (DESIGN.md, section 2).
+        ``gamma = 0`` the truncation can hold spurious modes (docs/hierarchy.md).
+    noise : the noise law, as for :func:`sdesim.simulate` (``'auto'``: the scheme's own).
 
     Returns
     -------
@@ -126,18 +135,20 @@ def scheme_growth_rate(
     check_positive("gamma", gamma, allow_zero=True)
     check_positive("dt", dt)
     k_max = check_int("modes", modes, lo=4, hi=400)
-    sch = get_scheme(scheme)
-    angles = 2 * np.pi * np.arange(_SAMPLES) / _SAMPLES
+    sch, law = resolve(scheme, noise, gamma)
+    phi = (law or GaussianNoise()).characteristic
+    degree = 2 * sch.phase_degree  # of S(psi_e) in exp(i psi_e)
+    samples = 1 << (2 * degree + 1).bit_length()  # > 2 degree + 1 angles: exact coefficients
+    angles = 2 * np.pi * np.arange(samples) / samples
     s = _second_moment_map(step_matrix(sch, eta, omega, b, Omega, gamma, dt, angles))
-    # S_j = (1/N) sum_s S(psi_s) exp(-i j psi_s): exact for |j| <= 4 since N > 9
-    js = np.arange(-4, 5)
-    coef = np.einsum("s,sab->sab", np.ones(_SAMPLES), s)
-    s_j = np.einsum("js,sab->jab", np.exp(-1j * np.outer(js, angles)), coef) / _SAMPLES
+    # S_j = (1/N) sum_s S(psi_s) exp(-i j psi_s): exact for |j| <= degree since N > 2 degree + 1
+    js = np.arange(-degree, degree + 1)
+    s_j = np.einsum("js,sab->jab", np.exp(-1j * np.outer(js, angles)), s) / samples
     a = sch.eval_fraction
     assert a is not None
 
     def f(m, tau):
-        return np.exp(1j * m * Omega * tau - 0.5 * m * m * gamma * gamma * tau)
+        return np.exp(1j * m * Omega * tau) * phi(m * gamma * np.sqrt(tau))
 
     n = 2 * k_max + 1
     big = np.zeros((3 * n, 3 * n), dtype=complex)

@@ -41,8 +41,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
+import jax
+import jax.numpy as jnp
 import numpy as np
+from jax import lax
 from scipy import stats
 
 from analytic._validate import ParameterError
@@ -58,6 +62,8 @@ __all__ = [
     "cloning_estimate",
     "tail_diagnostics",
     "needs_robust",
+    "tree_sum",
+    "cloning_step",
     "ESS_MIN",
     "MAX_SHARE",
 ]
@@ -351,3 +357,59 @@ def needs_robust(
         f"effective sample size {diag.ess:.0f} of {diag.paths} paths, largest share "
         f"{diag.max_share:.2%}"
     )
+
+
+# --------------------------------------------------------------------------- device side
+# What the chunk programs (sdesim.driver.programs) reduce with, inside jax.jit.
+
+
+def tree_sum(x: jax.Array) -> jax.Array:
+    """Sum over the last axis by pairwise elementwise adds.
+
+    XLA's own reductions may change their summation order with the shape of the other axes
+    (chunk size, number of points); elementwise adds do not, so results stay bit-identical.
+    """
+    n = x.shape[-1]
+    width = 1 << (n - 1).bit_length()
+    if width > n:
+        x = jnp.concatenate([x, jnp.zeros(x.shape[:-1] + (width - n,), x.dtype)], axis=-1)
+    while x.shape[-1] > 1:
+        x = x[..., 0::2] + x[..., 1::2]
+    return x[..., 0]
+
+
+def cloning_step(weights: jax.Array, u: jax.Array, m: int) -> tuple[jax.Array, Any]:
+    """One resampling step of the cloning estimator, per replica population of ``m`` paths.
+
+    Parameters
+    ----------
+    weights : shape ``(points, npop m)``, ``w_i = Q_i(t + s) / Q_i(t)`` (the paths were
+        renormalised to ``Q = 1`` at ``t``, so this is ``Q_i(t + s)``).
+    u : shape ``(npop,)``, one uniform on ``[0, 1)`` per population (systematic resampling).
+    m : paths per population.
+
+    Returns
+    -------
+    log_mean_w : shape ``(points, npop)``, ``log mean(w)`` over each population.
+    pick : a function taking an array of shape ``(points, npop m)`` to the resampled one:
+        path ``i`` of a population is replaced by the path whose cumulative weight first
+        exceeds ``(u + i) / m``.
+    """
+    shape = weights.shape
+    npop = shape[-1] // m
+    logw = jnp.log(weights).reshape(shape[:-1] + (npop, m))
+    top = jnp.max(logw, axis=-1, keepdims=True)
+    w = jnp.exp(logw - top)
+    log_mean_w = jnp.log(tree_sum(w) / m) + top[..., 0]
+    cdf = lax.associative_scan(jnp.add, w, axis=-1)  # elementwise: shape-independent
+    cdf = cdf / cdf[..., -1:]
+    offsets = jnp.arange(m, dtype=w.dtype) / m
+    pos = jnp.broadcast_to(u[:, None] / m + offsets, cdf.shape)
+    search = jax.vmap(jax.vmap(lambda c, p: jnp.searchsorted(c, p, side="right")))
+    idx = jnp.minimum(search(cdf, pos), m - 1)
+
+    def pick(x: jax.Array) -> jax.Array:
+        x = x.reshape(x.shape[:-1] + (npop, m))
+        return jnp.take_along_axis(x, idx, axis=-1).reshape(shape)
+
+    return log_mean_w, pick

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from analytic._validate import check_int, check_positive
-from sdesim.ensemble import forced_response
+from sdesim.driver import forced_response
+from sdesim.model import lateral_displacement_mm
 
 #: Default amplitude scale of the synchronisation law (model extension): the phase noise halves
 #: at 10 mm of lateral deck amplitude.  Dallard et al. (2001) report pedestrians locking in at
@@ -80,7 +80,7 @@ def bridge_response(
         bridge.gammas[0] if gamma is None else check_positive("gamma", gamma, allow_zero=True)
     )
     paths = check_int("paths", paths, lo=2)
-    scale_mm = 1000.0 * m.L1 * math.sin(m.theta0)
+    scale_mm = float(lateral_displacement_mm(1.0, m.lever_arm))  # mm per radian of th
     kw: dict[str, Any] = dict(paths=paths, t_end=t_end_s, dt=dt_s, seed=seed, progress=progress)
     runs = {"constant gamma": forced_response(m.eta, m.omega, m.b, bridge.Omega, g, m.eps3, **kw)}
     if sync_mm is not None:
@@ -91,5 +91,10 @@ def bridge_response(
     times = runs["constant gamma"].times
     rate = float(growth_rate(m.eta, m.omega, m.b, bridge.Omega, g).growth_rate)
     return BridgeResponse(
-        times, {k: r.rms_theta * scale_mm for k, r in runs.items()}, float(m.N_p), g, sync_mm, rate
+        times,
+        {k: r.displacement_mm(m.lever_arm) for k, r in runs.items()},
+        float(m.N_p),
+        g,
+        sync_mm,
+        rate,
     )

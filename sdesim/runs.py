@@ -23,6 +23,9 @@ def run_settings(r: Any) -> dict[str, Any]:
         "seed": r.seed,
         "dtype": r.dtype,
         "save_every": r.save_every,
+        "scheme_variant": r.variant,
+        "noise": r.noise,
+        "devices": len(r.config.devices),
     }
 
 

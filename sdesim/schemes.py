@@ -1,28 +1,39 @@
 """One-step maps for the pendulum equation with a randomly drifting phase.
 
-Homogeneous eq. (8) and forced eq. (6) of the paper, in one form::
+Eq. (6)/(8) of the paper (its pieces in :mod:`sdesim.model`)::
 
     th'' + eta th' + omega^2 [1 + b cos(psi)] th = eps3 cos(psi)
     psi(t) = Omega t + phi + gamma W(t)
 
-(``eps3 = 0`` is eq. 8; eq. 6 has ``eps1 = omega^2`` and ``eps2 = b omega^2``). Time is in the
-model's units (the paper's ``Omega`` is an angular frequency), ``th`` is the string angle in
-radians.
-
 Each scheme is a frozen dataclass with pure functions and no loop and no random numbers in it
-(the driver in :mod:`sdesim.ensemble` loops, :mod:`sdesim.noise` draws):
+(the driver in :mod:`sdesim.driver` loops, :mod:`sdesim.noise` draws):
 
 - ``prepare(params, h) -> coeffs``: the per-step constants (``cos(omega h)``, ``exp(-eta h)``,
   ...), computed once per parameter point, outside the time loop;
-- ``step(state, coeffs, dw, h) -> state``: one step of length ``h``; ``dw`` holds Brownian
-  increments over the sub-intervals ``noise_fractions`` of the step (shape
-  ``(len(noise_fractions),)``, ``dw[j] ~ N(0, noise_fractions[j] h)``);
+- ``step(state, coeffs, dw, h) -> state``: one step of length ``h``; ``dw`` holds the
+  increments over the sub-intervals ``noise_fractions`` of the step (``dw[j]`` of variance
+  ``noise_fractions[j] h``);
 - ``init``, ``observe``, ``rescale``, ``wrap``: build a state from ``(th, th', phi)``, read
   ``(th, th')`` back, multiply ``(th, th')`` by a factor (the equation is linear in them when
-  ``eps3 = 0``), and reduce a phase angle modulo ``2 pi`` (keeps ``cos`` accurate in float32 over
-  long runs; identity where the state has no angle).
+  ``eps3 = 0``), and bring the phase back to its range at save times;
+- ``with_gamma(coeffs, gamma)``: the coefficients for another phase noise (per path, for the
+  synchronisation law of :func:`sdesim.model.synchronised_gamma`).
 
-All functions act on scalars; the driver vectorises them with ``jax.vmap``.
+The variants, each under its own name (docs/schemes.md):
+
+============  ==========================================================  ======  ====
+name          step                                                        strong  weak
+============  ==========================================================  ======  ====
+euler         Euler-Maruyama on (th, th', psi)                            1       1
+milstein      Milstein on (th, th', e^{i psi})                            1       1
+strang        split step, phase at the step's midpoint, Gaussian noise    1       2
+strang-3pt    the same split step, three-point noise, phase as a rotor    -       2
+yoshida4      strang composed to fourth order, gamma = 0 only             4       4
+============  ==========================================================  ======  ====
+
+``default`` is not a scheme but a choice (:func:`resolve`): ``yoshida4`` where gamma = 0,
+else ``strang-3pt`` (or ``strang`` with Gaussian noise).  All functions act on scalars or
+arrays that broadcast; the driver passes ``(points, paths)`` arrays.
 """
 
 from __future__ import annotations
@@ -34,51 +45,38 @@ from typing import Any, ClassVar, NamedTuple
 import jax.numpy as jnp
 from jax import Array, lax
 
+from sdesim import model
+from sdesim.model import Params, damped_flow
+from sdesim.noise import THREE_POINT_A, Noise, get_noise
+
 __all__ = [
     "Params",
     "Scheme",
     "EulerMaruyama",
     "Milstein",
     "StrangSplit",
+    "StrangRotor",
     "DeterministicPhaseSplit",
+    "damped_flow",
     "euler",
     "milstein",
     "default",
+    "strang",
+    "strang_3pt",
+    "default_deterministic",
     "SCHEMES",
+    "SCHEME_CHOICES",
     "get_scheme",
+    "resolve",
 ]
 
 TWO_PI = 2.0 * math.pi
 
 
-class Params(NamedTuple):
-    """Parameters of eq. (6)/(8), each a scalar (or an array of one shape, for a batch).
-
-    Attributes
-    ----------
-    eta : damping rate [1/time], ``>= 0``.
-    omega : natural angular frequency [rad/time], ``>= 0``; ``eps1 = omega^2``.
-    b : relative depth of the parametric excitation, ``eps2 = b omega^2``.
-    Omega : mean angular frequency of the phase [rad/time].
-    gamma : noise intensity of the phase [rad/sqrt(time)].
-    eps3 : forcing amplitude of eq. (6) [rad/time^2]; 0 for eq. (8).
-    """
-
-    eta: Any
-    omega: Any
-    b: Any
-    Omega: Any
-    gamma: Any
-    eps3: Any
-
-
 class EulerCoeffs(NamedTuple):
-    eta: Array
-    w2: Array  # omega^2
-    w2b: Array  # b omega^2
+    params: Params
     drift_psi: Array  # Omega h
     gamma: Array
-    eps3: Array
 
 
 class SplitCoeffs(NamedTuple):
@@ -90,6 +88,21 @@ class SplitCoeffs(NamedTuple):
     force: Array  # (h/2) eps3
     half_drift: Array  # Omega h / 2
     gamma: Array
+
+
+class RotorCoeffs(NamedTuple):
+    e11: Array
+    e12: Array
+    e21: Array
+    e22: Array
+    kick: Array  # (h/2) b omega^2
+    force: Array  # (h/2) eps3
+    drift_c: Array  # e^{i Omega h}
+    drift_s: Array
+    jump_c: Array  # cos(gamma s) - 1, s = a sqrt(h): the rotor's turn for xi = +-1
+    jump_s: Array  # sin(gamma s)
+    spread: Array  # s
+    inv_spread: Array  # 1 / s
 
 
 class PhaseState(NamedTuple):
@@ -115,14 +128,17 @@ class Scheme:
 
     Attributes
     ----------
-    name : registry name.
+    name : the variant's name (in results and JSON).
     strong_order, weak_order : orders of convergence in ``h`` (strong: mean error of the path
         at a fixed time; weak: error of expectations such as ``E[Q(t)]``), for ``gamma > 0``.
     state_form : which variables the state holds.
-    noise_fractions : sub-intervals of one step on which Brownian increments are needed.
-    eval_fraction : the phase seen by the ``th`` update is the exact ``psi`` at
-        ``t_n + eval_fraction h`` (used by :mod:`sdesim.discrete`); ``None`` when the state
-        does not carry the exact phase.
+    noise_fractions : sub-intervals of one step on which increments are needed (empty: none).
+    eval_fraction : the phase seen by the ``th`` update is the phase of the state advanced by
+        ``Omega eval_fraction h`` plus the increment of the first sub-interval (used by
+        :mod:`sdesim.discrete`); ``None`` when the state does not carry the exact phase.
+    noise_law : the only noise law the step is written for, or ``None`` for any.
+    phase_degree : degree of the step's linear map in ``exp(i psi_e)`` (used by
+        :mod:`sdesim.discrete`).
     """
 
     name: ClassVar[str]
@@ -131,6 +147,8 @@ class Scheme:
     state_form: ClassVar[str]
     noise_fractions: ClassVar[tuple[float, ...]]
     eval_fraction: ClassVar[float | None]
+    noise_law: ClassVar[str | None] = None
+    phase_degree: ClassVar[int] = 2
 
     @property
     def noise_dim(self) -> int:
@@ -145,6 +163,10 @@ class Scheme:
     def step(self, state: Any, coeffs: Any, dw: Array, h: float) -> Any:  # pragma: no cover
         raise NotImplementedError
 
+    def with_gamma(self, coeffs: Any, gamma: Array) -> Any:
+        """The coefficients with the phase noise ``gamma`` (an array over paths)."""
+        return coeffs._replace(gamma=gamma)
+
     def observe(self, state: Any) -> tuple[Array, Array]:
         """``(th, th')`` of a state."""
         return state.theta, state.dtheta
@@ -154,26 +176,31 @@ class Scheme:
         return state._replace(theta=state.theta * factor, dtheta=state.dtheta * factor)
 
     def wrap(self, state: Any) -> Any:
-        """Reduce the phase to ``[0, 2 pi)``; identity for states without an angle."""
+        """Bring the phase back to its range; identity for states that need none."""
         return state
 
 
 def _phase_wrap(state: PhaseState) -> PhaseState:
+    # keeps cos(psi) accurate in float32 over long runs
     return state._replace(psi=jnp.mod(state.psi, TWO_PI))
+
+
+def _circle_wrap(state: CircleState) -> CircleState:
+    r = lax.rsqrt(state.x * state.x + state.y * state.y)
+    return state._replace(x=state.x * r, y=state.y * r)
 
 
 @dataclass(frozen=True)
 class EulerMaruyama(Scheme):
     """Euler-Maruyama on ``(th, th', psi)``.
 
-    ``th_{n+1} = th_n + h th'_n``,
-    ``th'_{n+1} = th'_n + h [-eta th'_n - omega^2 (1 + b cos psi_n) th_n + eps3 cos psi_n]``,
-    ``psi_{n+1} = psi_n + Omega h + gamma dW_n``.
+    ``th_{n+1} = th_n + h th'_n``, ``th'_{n+1} = th'_n + h a(th_n, th'_n, cos psi_n)``
+    (:func:`sdesim.model.acceleration`), ``psi_{n+1} = psi_n + Omega h + gamma dW_n``.
 
     In this form the noise is additive (it enters ``d psi`` only, with a constant coefficient),
     so Milstein's correction vanishes and the phase is exact in law. Strong order 1, weak
     order 1. On the oscillator it multiplies the energy by ``1 + omega^2 h^2`` per step: a
-    spurious growth rate of about ``omega^2 h`` in ``E[Q]`` (DESIGN.md, section 3).
+    spurious growth rate of about ``omega^2 h`` in ``E[Q]`` (docs/schemes.md).
     """
 
     name: ClassVar[str] = "euler"
@@ -182,25 +209,18 @@ class EulerMaruyama(Scheme):
     state_form: ClassVar[str] = "(th, th', psi)"
     noise_fractions: ClassVar[tuple[float, ...]] = (1.0,)
     eval_fraction: ClassVar[float | None] = 0.0
+    phase_degree: ClassVar[int] = 1
 
     def prepare(self, params: Params, h: float) -> EulerCoeffs:
-        w2 = params.omega**2
-        return EulerCoeffs(
-            eta=jnp.asarray(params.eta),
-            w2=w2,
-            w2b=w2 * params.b,
-            drift_psi=params.Omega * h,
-            gamma=jnp.asarray(params.gamma),
-            eps3=jnp.asarray(params.eps3),
-        )
+        p = Params(*(jnp.asarray(x) for x in params))
+        return EulerCoeffs(params=p, drift_psi=p.Omega * h, gamma=p.gamma)
 
     def init(self, theta: Array, dtheta: Array, phi: Array) -> PhaseState:
         return PhaseState(theta, dtheta, phi)
 
     def step(self, state: PhaseState, coeffs: EulerCoeffs, dw: Array, h: float) -> PhaseState:
         th, v, psi = state
-        c = jnp.cos(psi)
-        acc = -coeffs.eta * v - (coeffs.w2 + coeffs.w2b * c) * th + coeffs.eps3 * c
+        acc = model.acceleration(th, v, jnp.cos(psi), coeffs.params)
         return PhaseState(th + h * v, v + h * acc, psi + coeffs.drift_psi + coeffs.gamma * dw[0])
 
     def wrap(self, state: PhaseState) -> PhaseState:
@@ -217,11 +237,10 @@ class Milstein(Scheme):
     times ``(dW^2 - h)/2``), so that ``z_{n+1} = z_n [1 - gamma^2 dW^2 / 2 + i (Omega h +
     gamma dW)]``. ``(th, th')`` are updated as in Euler-Maruyama with ``cos psi_n = x_n / |z_n|``
     (their equation has no noise of its own).  The step does not keep ``|z| = 1``: ``|z|^2``
-    grows by about ``h^2 (Omega^2 + 3 gamma^4 / 4)`` per step, so left alone ``|z| ~ e^26`` after
-    T = 1000 at h = 0.05 and the kick ``b omega^2 Re z`` would blow up.  The phase is therefore
-    read as ``arg z`` (``Re z / |z|``) and ``z`` is projected back onto the circle at every save
-    time (:meth:`wrap`), a projection of order h per unit time, within the scheme's own order.
-    Strong order 1, weak order 1; the ``omega^2 h`` energy bias of Euler-Maruyama stays.
+    grows by about ``h^2 (Omega^2 + 3 gamma^4 / 4)`` per step, so the phase is read as
+    ``arg z`` and ``z`` is projected back onto the circle at every save time (:meth:`wrap`), a
+    projection of order h per unit time, within the scheme's own order.  Strong order 1, weak
+    order 1; the ``omega^2 h`` energy bias of Euler-Maruyama stays.
     """
 
     name: ClassVar[str] = "milstein"
@@ -240,67 +259,60 @@ class Milstein(Scheme):
     def step(self, state: CircleState, coeffs: EulerCoeffs, dw: Array, h: float) -> CircleState:
         th, v, x, y = state
         c = x * lax.rsqrt(x * x + y * y)  # cos(arg z)
-        acc = -coeffs.eta * v - (coeffs.w2 + coeffs.w2b * c) * th + coeffs.eps3 * c
+        acc = model.acceleration(th, v, c, coeffs.params)
         gdw = coeffs.gamma * dw[0]
         re = 1.0 - 0.5 * gdw * gdw
         im = coeffs.drift_psi + gdw
         return CircleState(th + h * v, v + h * acc, x * re - y * im, x * im + y * re)
 
     def wrap(self, state: CircleState) -> CircleState:
-        th, v, x, y = state
-        r = lax.rsqrt(x * x + y * y)
-        return CircleState(th, v, x * r, y * r)
+        return _circle_wrap(state)
 
 
-def damped_flow(eta: Array, omega: Array, h: float) -> tuple[Array, Array, Array, Array]:
-    """Exact flow matrix of ``th'' + eta th' + omega^2 th = 0`` over a time ``h``.
+def _split_half(th: Array, v: Array, c: Array, kick: Array, force: Array) -> Array:
+    """Half a kick: ``th'`` after ``h/2`` of :func:`sdesim.model.parametric_kick`."""
+    return v + model.parametric_kick(th, c, kick, force)
 
-    ``exp(h A)`` with ``A = [[0, 1], [-omega^2, -eta]]``. Writing ``A = -eta/2 I + N``,
-    ``N^2 = -(omega^2 - eta^2/4) I``, so ``exp(h A) = exp(-eta h/2) [C I + S N]`` with
-    ``C = cos(wd h)``, ``S = sin(wd h)/wd`` for ``wd^2 = omega^2 - eta^2/4 > 0``, the
-    hyperbolic functions for ``wd^2 < 0`` and ``C = 1, S = h`` at ``wd = 0``.
 
-    Returns
-    -------
-    (e11, e12, e21, e22) : the matrix entries, same shape as ``eta`` and ``omega``.
-    """
-    wd2 = omega**2 - 0.25 * eta**2
-    k = jnp.sqrt(jnp.abs(wd2))
-    safe = jnp.where(k > 0, k, 1.0)
-    osc = wd2 > 0
-    c = jnp.where(osc, jnp.cos(k * h), jnp.cosh(k * h))
-    s = jnp.where(k > 0, jnp.where(osc, jnp.sin(k * h), jnp.sinh(k * h)) / safe, h)
-    d = jnp.exp(-0.5 * eta * h)
-    e11 = d * (c + 0.5 * eta * s)
-    e12 = d * s
-    e21 = -d * omega**2 * s
-    e22 = d * (c - 0.5 * eta * s)
-    return e11, e12, e21, e22
+def _flow(coeffs: Any, th: Array, v: Array) -> tuple[Array, Array]:
+    return coeffs.e11 * th + coeffs.e12 * v, coeffs.e21 * th + coeffs.e22 * v
+
+
+def _flow_and_kicks(params: Params, h: float) -> dict[str, Array]:
+    e11, e12, e21, e22 = damped_flow(jnp.asarray(params.eta), jnp.asarray(params.omega), h)
+    return dict(
+        e11=e11,
+        e12=e12,
+        e21=e21,
+        e22=e22,
+        kick=0.5 * h * params.b * params.omega**2,
+        force=0.5 * h * jnp.asarray(params.eps3),
+    )
 
 
 @dataclass(frozen=True)
 class StrangSplit(Scheme):
-    """Structure-preserving split step on ``(th, th', psi)``: the default scheme.
+    """Structure-preserving split step on ``(th, th', psi)``, Gaussian noise: ``strang``.
 
     Split eq. (6) into the constant-coefficient damped oscillator ``th'' + eta th' + omega^2 th
-    = 0`` (flow ``E(h)``, exact, see :func:`damped_flow`) and the kick ``th'' = -b omega^2
-    cos(psi) th + eps3 cos(psi)``; compose symmetrically::
+    = 0`` (flow ``E(h)``, exact, see :func:`sdesim.model.damped_flow`) and the kick ``th'' =
+    (eps3 - b omega^2 th) cos(psi)``; compose symmetrically::
 
         psi_mid  = psi_n + Omega h/2 + gamma dW_1          (exact in law)
-        th'     -= (h/2) [b omega^2 cos(psi_mid) th - eps3 cos(psi_mid)]
+        th'     += (h/2) (eps3 - b omega^2 th) cos(psi_mid)
         (th, th') = E(h) (th, th')
-        th'     -= (h/2) [b omega^2 cos(psi_mid) th - eps3 cos(psi_mid)]
+        th'     += (h/2) (eps3 - b omega^2 th) cos(psi_mid)
         psi_{n+1} = psi_mid + Omega h/2 + gamma dW_2
 
-    with ``dW_1, dW_2`` the Brownian increments over the two halves of the step. One ``cos`` per
-    step. For ``b = 0`` the step is exact; otherwise its error comes from the commutator of the
-    kick with the flow and from freezing ``cos(psi)`` at the midpoint: weak order 2 (the bias on
-    the growth rate is ~1e-5 at ``h = 0.1`` on the benchmark points, see
-    :func:`sdesim.discrete.scheme_growth_rate`); strong order 1 for ``gamma > 0`` (the midpoint
-    rule does not see the Brownian path inside the step; order 2 at ``gamma = 0``).
+    with ``dW_1, dW_2`` the increments over the two halves of the step. One ``cos`` per step.
+    For ``b = 0`` the step is exact; otherwise its error comes from the commutator of the kick
+    with the flow and from freezing ``cos(psi)`` at the midpoint: weak order 2 (bias ~1e-5 at
+    ``h = 0.05`` on the reference points, :func:`sdesim.discrete.scheme_growth_rate`); strong
+    order 1 for ``gamma > 0`` (the midpoint rule does not see the Brownian path inside the
+    step; order 2 at ``gamma = 0``). The variant for paths compared one by one.
     """
 
-    name: ClassVar[str] = "default"
+    name: ClassVar[str] = "strang"
     strong_order: ClassVar[float] = 1.0
     weak_order: ClassVar[float] = 2.0
     state_form: ClassVar[str] = "(th, th', psi)"
@@ -308,14 +320,8 @@ class StrangSplit(Scheme):
     eval_fraction: ClassVar[float | None] = 0.5
 
     def prepare(self, params: Params, h: float) -> SplitCoeffs:
-        e11, e12, e21, e22 = damped_flow(jnp.asarray(params.eta), jnp.asarray(params.omega), h)
         return SplitCoeffs(
-            e11=e11,
-            e12=e12,
-            e21=e21,
-            e22=e22,
-            kick=0.5 * h * params.b * params.omega**2,
-            force=0.5 * h * jnp.asarray(params.eps3),
+            **_flow_and_kicks(params, h),
             half_drift=0.5 * h * params.Omega,
             gamma=jnp.asarray(params.gamma),
         )
@@ -327,15 +333,82 @@ class StrangSplit(Scheme):
         th, v, psi = state
         psi_mid = psi + coeffs.half_drift + coeffs.gamma * dw[0]
         c = jnp.cos(psi_mid)
-        kc = coeffs.kick * c
-        fc = coeffs.force * c
-        v = v - kc * th + fc
-        th, v = coeffs.e11 * th + coeffs.e12 * v, coeffs.e21 * th + coeffs.e22 * v
-        v = v - kc * th + fc
+        v = _split_half(th, v, c, coeffs.kick, coeffs.force)
+        th, v = _flow(coeffs, th, v)
+        v = _split_half(th, v, c, coeffs.kick, coeffs.force)
         return PhaseState(th, v, psi_mid + coeffs.half_drift + coeffs.gamma * dw[1])
 
     def wrap(self, state: PhaseState) -> PhaseState:
         return _phase_wrap(state)
+
+
+def _rotor_jump(gamma: Array, spread: Array) -> tuple[Array, Array]:
+    """``(cos(g s) - 1, sin(g s))`` for ``g s = gamma spread``, without cancellation."""
+    half = jnp.sin(0.5 * gamma * spread)
+    return -2.0 * half * half, jnp.sin(gamma * spread)
+
+
+@dataclass(frozen=True)
+class StrangRotor(Scheme):
+    """The split step of :class:`StrangSplit` with three-point noise and no ``cos``: ``strang-3pt``.
+
+    Only the phases at the steps' midpoints enter the kicks, and they form a random walk
+    ``psi_{n+1} = psi_n + Omega h + gamma dW_n`` (the two half-increments of
+    :class:`StrangSplit` add up to one increment of variance ``h``). The state therefore
+    carries the midpoint phase, started at ``phi`` (uniform, so ``phi`` and ``phi + Omega h/2 +
+    gamma W(h/2)`` have the same law): in law the scheme is :class:`StrangSplit` with one
+    variable per step instead of two.  With three-point increments ``dW = sqrt(h) xi``,
+    ``xi in {-a, 0, a}``, the turn ``exp(i (Omega h + gamma dW))`` takes three values, computed
+    once per point, so the phase is carried as the rotor ``z = exp(i psi)`` and advanced by one
+    complex product per step; ``cos psi = Re z``.  ``|z|`` drifts by rounding only (1e-16 per
+    step) and is reset at save times.  Weak order 2 (the three-point law matches the normal's
+    moments through the fifth, to 3e-5 in the fourth; :mod:`sdesim.noise`); there is no strong
+    order, since the increments are not those of a Brownian path.
+    """
+
+    name: ClassVar[str] = "strang-3pt"
+    strong_order: ClassVar[float] = 0.0
+    weak_order: ClassVar[float] = 2.0
+    state_form: ClassVar[str] = "(th, th', x, y), z = x + i y = exp(i psi) at the step's midpoint"
+    noise_fractions: ClassVar[tuple[float, ...]] = (1.0,)
+    eval_fraction: ClassVar[float | None] = 0.0
+    noise_law: ClassVar[str | None] = "three-point"
+
+    def prepare(self, params: Params, h: float) -> RotorCoeffs:
+        drift = jnp.asarray(params.Omega) * h
+        spread = jnp.asarray(THREE_POINT_A * math.sqrt(h), dtype=drift.dtype)
+        jump_c, jump_s = _rotor_jump(jnp.asarray(params.gamma), spread)
+        return RotorCoeffs(
+            **_flow_and_kicks(params, h),
+            drift_c=jnp.cos(drift),
+            drift_s=jnp.sin(drift),
+            jump_c=jump_c,
+            jump_s=jump_s,
+            spread=spread,
+            inv_spread=1.0 / spread,
+        )
+
+    def with_gamma(self, coeffs: RotorCoeffs, gamma: Array) -> RotorCoeffs:
+        jump_c, jump_s = _rotor_jump(gamma, coeffs.spread)
+        return coeffs._replace(jump_c=jump_c, jump_s=jump_s)
+
+    def init(self, theta: Array, dtheta: Array, phi: Array) -> CircleState:
+        return CircleState(theta, dtheta, jnp.cos(phi), jnp.sin(phi))
+
+    def step(self, state: CircleState, coeffs: RotorCoeffs, dw: Array, h: float) -> CircleState:
+        th, v, x, y = state
+        v = _split_half(th, v, x, coeffs.kick, coeffs.force)
+        th, v = _flow(coeffs, th, v)
+        v = _split_half(th, v, x, coeffs.kick, coeffs.force)
+        xi = dw[0] * coeffs.inv_spread  # -1, 0, +1 (to rounding); cheaper than sign()
+        re = 1.0 + xi * xi * coeffs.jump_c  # exp(i xi gamma s)
+        im = xi * coeffs.jump_s
+        rc = coeffs.drift_c * re - coeffs.drift_s * im  # times exp(i Omega h)
+        rs = coeffs.drift_s * re + coeffs.drift_c * im
+        return CircleState(th, v, x * rc - y * rs, x * rs + y * rc)
+
+    def wrap(self, state: CircleState) -> CircleState:
+        return _circle_wrap(state)
 
 
 # Yoshida's triple jump: S(a h) S(c h) S(a h) with a = 1/(2 - 2^(1/3)), c = 1 - 2a < 0 raises a
@@ -351,24 +424,25 @@ class ComposedCoeffs(NamedTuple):
 
 @dataclass(frozen=True)
 class DeterministicPhaseSplit(Scheme):
-    """The default step at gamma = 0: :class:`StrangSplit` raised to fourth order.
+    """The split step at gamma = 0 raised to fourth order: ``yoshida4``.
 
     With ``gamma = 0`` the phase ``psi = Omega t + phi`` is smooth, so Yoshida's composition
     ``S(a h) S(c h) S(a h)`` of the symmetric split step (``a = 1/(2 - 2^(1/3))``,
     ``c = 1 - 2a``; the middle substep runs backward in time, which is exact for the damped flow
     and harmless for a deterministic phase) cancels the step's h^2 error: the bias on the growth
     rate at h = 0.05 falls from ~8e-6 to ~2e-9 (checked against Floquet), far below the
-    interval, which at gamma = 0 is only as wide as the spread over phi.  Three ``cos`` per step.
-    Not usable for gamma > 0 (a Brownian path cannot be run backwards): the driver picks it for
-    the points of a batch with gamma = 0 only.
+    interval, which at gamma = 0 is only as wide as the spread over phi.  Three ``cos`` per step
+    and no noise.  Not usable for gamma > 0 (a Brownian path cannot be run backwards):
+    ``default`` picks it for the points of a batch with gamma = 0 only.
     """
 
-    name: ClassVar[str] = "default"
+    name: ClassVar[str] = "yoshida4"
     strong_order: ClassVar[float] = 4.0
     weak_order: ClassVar[float] = 4.0
     state_form: ClassVar[str] = "(th, th', psi), gamma = 0 only"
-    noise_fractions: ClassVar[tuple[float, ...]] = (1.0,)
-    eval_fraction: ClassVar[float | None] = None
+    noise_fractions: ClassVar[tuple[float, ...]] = ()
+    eval_fraction: ClassVar[float | None] = 0.0  # gamma = 0: the map is M(psi_n)
+    phase_degree: ClassVar[int] = 6  # two kicks in each of three substeps
 
     def prepare(self, params: Params, h: float) -> ComposedCoeffs:
         return ComposedCoeffs(
@@ -376,10 +450,13 @@ class DeterministicPhaseSplit(Scheme):
             StrangSplit().prepare(params, _YOSHIDA_C * h),
         )
 
+    def with_gamma(self, coeffs: ComposedCoeffs, gamma: Array) -> ComposedCoeffs:
+        return coeffs  # gamma = 0 throughout
+
     def init(self, theta: Array, dtheta: Array, phi: Array) -> PhaseState:
         return PhaseState(theta, dtheta, phi)
 
-    def step(self, state: PhaseState, coeffs: ComposedCoeffs, dw: Array, h: float) -> PhaseState:
+    def step(self, state: PhaseState, coeffs: ComposedCoeffs, dw: Any, h: float) -> PhaseState:
         quiet = jnp.zeros((2,), dtype=jnp.result_type(state[0]))  # gamma = 0: no noise enters
         inner = StrangSplit()
         state = inner.step(state, coeffs.outer, quiet, _YOSHIDA_A * h)
@@ -392,16 +469,57 @@ class DeterministicPhaseSplit(Scheme):
 
 euler = EulerMaruyama()
 milstein = Milstein()
-default = StrangSplit()
+strang = StrangSplit()
+strang_3pt = StrangRotor()
 default_deterministic = DeterministicPhaseSplit()
+#: What ``'default'`` is for gamma > 0 with the default noise.
+default = strang_3pt
 
-SCHEMES: dict[str, Scheme] = {"default": default, "euler": euler, "milstein": milstein}
+SCHEMES: dict[str, Scheme] = {
+    s.name: s for s in (euler, milstein, strang, strang_3pt, default_deterministic)
+}
+#: Names a user may ask for: the variants and ``'default'``.
+SCHEME_CHOICES: tuple[str, ...] = ("default", *SCHEMES)
+NOISE_CHOICES: tuple[str, ...] = ("auto", "gaussian", "three-point")
 
 
 def get_scheme(scheme: str | Scheme) -> Scheme:
-    """Look a scheme up by name (``'default'``, ``'euler'``, ``'milstein'``) or pass one through."""
+    """Look a variant up by name or pass one through; ``'default'`` gives :data:`default`."""
     if isinstance(scheme, Scheme):
         return scheme
     from analytic._validate import check_choice
 
-    return SCHEMES[check_choice("scheme", scheme, tuple(SCHEMES))]
+    name = check_choice("scheme", scheme, SCHEME_CHOICES)
+    return default if name == "default" else SCHEMES[name]
+
+
+def resolve(scheme: str | Scheme, noise: str | Noise, gamma: float) -> tuple[Scheme, Noise | None]:
+    """The variant and noise law that run a point with phase noise ``gamma``.
+
+    ``'default'``: ``yoshida4`` at gamma = 0 (no noise), else ``strang-3pt`` with three-point
+    noise, or ``strang`` when ``noise = 'gaussian'``.  A named variant runs as asked, with
+    ``noise = 'auto'`` meaning the law it is written for (Gaussian for the others).
+    """
+    from analytic._validate import ParameterError, check_choice
+
+    if not isinstance(noise, Noise):
+        noise = check_choice("noise", noise, NOISE_CHOICES)
+    asked = noise if isinstance(noise, str) else noise.name
+    if isinstance(scheme, str) and check_choice("scheme", scheme, SCHEME_CHOICES) == "default":
+        if gamma == 0.0:
+            return default_deterministic, None
+        scheme = strang if asked == "gaussian" else strang_3pt
+    sch = get_scheme(scheme)
+    if sch.noise_dim == 0:
+        if gamma != 0.0:
+            raise ParameterError(
+                f"scheme = {sch.name!r} is for gamma = 0 only: got gamma = {gamma:g}"
+            )
+        return sch, None
+    law = sch.noise_law or ("gaussian" if asked == "auto" else asked)
+    if asked not in ("auto", law):
+        raise ParameterError(
+            f"noise = {asked!r} is not allowed with scheme = {sch.name!r}: it is written for "
+            f"{law!r} noise"
+        )
+    return sch, get_noise(law)

@@ -30,12 +30,12 @@ from sdesim.discrete import scheme_growth_rate
 from sdesim.ensemble import PARAM_NAMES, SimulationResult, simulate_batch
 
 #: Built-in points: stable, unstable and near-boundary cases, gamma from 0 to 2, the paper's
-#: three Omega values; the DESIGN.md reference points and the two awkward cases among them.
+#: three Omega values; the reference points of docs/hierarchy.md and the two awkward cases among them.
 DEFAULT_POINTS: tuple[tuple[float, float, float, float, float], ...] = (
     (0.005, 0.5, 0.1, 1.0, 0.0),  # principal tongue, deterministic phase (Floquet +0.019993)
-    (0.005, 0.5, 0.1, 1.0, 0.1),  # DESIGN.md +0.017616
-    (0.005, 0.5, 0.1, 1.0, 0.5),  # DESIGN.md -0.000171: on the boundary
-    (0.005, 1.0, 0.3, 1.0, 1.0),  # DESIGN.md +0.005775
+    (0.005, 0.5, 0.1, 1.0, 0.1),  # reference +0.017616
+    (0.005, 0.5, 0.1, 1.0, 0.5),  # reference -0.000171: on the boundary
+    (0.005, 1.0, 0.3, 1.0, 1.0),  # reference +0.005775
     (0.005, 1.5, 0.8, 1.0, 0.1),  # hierarchy +0.0396: a point to settle (heavy tail)
     (0.005, 1.5, 0.8, 1.0, 0.0),  # hierarchy's spurious +0.057; Floquet -0.005
     (0.005, 0.35, 0.2, 0.7, 0.2),  # Omega = 0.7, principal tongue
@@ -151,14 +151,15 @@ def validate(
     seed: int = 0,
     progress: bool = True,
     say: Callable[[str], None] | None = None,
+    noise: str = "auto",
 ) -> list[PointCheck]:
     """Compare the Monte Carlo rate with the analytic one at each point; explain disagreements.
 
     Parameters
     ----------
     points : sequence of ``(eta, omega, b, Omega, gamma)``; default :data:`DEFAULT_POINTS`.
-    paths, t_end, dt, scheme, seed : passed to :func:`sdesim.simulate_batch` (all points run in
-        one compiled program per scheme variant).
+    paths, t_end, dt, scheme, seed, noise : passed to :func:`sdesim.simulate_batch` (all points
+        run in one compiled program per scheme variant).
 
     Returns
     -------
@@ -168,7 +169,14 @@ def validate(
     note = say or (lambda _m: None)
     note(f"Monte Carlo: {len(pts)} points x {paths} paths, T = {t_end:g}, dt = {dt:g}")
     results = simulate_batch(
-        pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, seed=seed, progress=progress
+        pts,
+        paths=paths,
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        noise=noise,
+        seed=seed,
+        progress=progress,
     )
     checks = []
     for p, r in zip(pts, results, strict=True):
@@ -190,13 +198,13 @@ def validate(
             result=r,
         )
         diagnosis, extra = _diagnose(
-            p, r, a, verdict, paths, t_end, dt, scheme, seed, progress, note
+            p, r, a, verdict, paths, t_end, dt, scheme, noise, seed, progress, note
         )
         checks.append(PointCheck(diagnosis=diagnosis, **check, **extra))
     return checks
 
 
-def _diagnose(p, r, a, verdict, paths, t_end, dt, scheme, seed, progress, note):
+def _diagnose(p, r, a, verdict, paths, t_end, dt, scheme, noise, seed, progress, note):
     """Which side is wrong where the two halves disagree (and a note where they agree)."""
     extra: dict[str, Any] = {}
     if a.method == "hierarchy":
@@ -221,13 +229,13 @@ def _diagnose(p, r, a, verdict, paths, t_end, dt, scheme, seed, progress, note):
     if a.method == "hierarchy" and not a.converged:
         return f"hierarchy not converged ({a.details[0].note}): the analytic side is suspect", extra
     # 2. the scheme's own exact rate
-    if scheme in ("default", "euler") and p[4] > 0.0:
-        s = scheme_growth_rate(scheme, *p, dt)
+    if r.variant in ("strang", "strang-3pt", "euler") and p[4] > 0.0:
+        s = scheme_growth_rate(r.variant, *p, dt, noise=r.noise)
         extra["scheme_rate"] = s
         half = 0.5 * (r.ci95[1] - r.ci95[0])
         if abs(s - a.growth_rate) > half and r.ci95[0] - half <= s <= r.ci95[1] + half:
             return (
-                f"scheme bias: the {scheme} step's own exact rate at dt = {dt:g} is {s:+.5g}, "
+                f"scheme bias: the {r.variant} step's own exact rate at dt = {dt:g} is {s:+.5g}, "
                 f"{s - a.growth_rate:+.2g} from the analytic rate; refine dt"
             ), extra
     # 3. the sampling: four times the paths (and the cloning estimator)
@@ -238,6 +246,7 @@ def _diagnose(p, r, a, verdict, paths, t_end, dt, scheme, seed, progress, note):
         t_end=t_end,
         dt=dt,
         scheme=scheme,
+        noise=noise,
         seed=seed + 1,
         estimator="robust",
         replicas=16,

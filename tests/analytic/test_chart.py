@@ -32,7 +32,7 @@ def test_bmin_is_a_minimum_of_the_curve():
 
 
 def test_bmin_moves_to_the_window_edge_for_large_gamma():
-    # DESIGN.md: for large gamma the least b is at omega = 2, not near Omega/2
+    # docs/hierarchy.md: for large gamma the least b is at omega = 2, not near Omega/2
     r = b_min(0.005, 1.0, 2.0)
     assert r.at_edge and r.omega_at == pytest.approx(2.0)
 

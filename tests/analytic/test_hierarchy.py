@@ -1,4 +1,4 @@
-"""The moment hierarchy (21): against Floquet, DESIGN.md's numbers, convergence, invariance."""
+"""The moment hierarchy (21): against Floquet, the reference numbers of docs/hierarchy.md, convergence, invariance."""
 
 import numpy as np
 import pytest
@@ -13,7 +13,7 @@ from analytic import (
     spectral_abscissa,
 )
 
-# DESIGN.md section 2, checked by an independent script (eta = 0.005, Omega = 1, n = 15).
+# docs/hierarchy.md, checked by an independent script (eta = 0.005, Omega = 1, n = 15).
 REFERENCE = [
     (0.0, 0.5, 0.1, +0.019994),  # the raw n = 15 abscissa; Floquet gives +0.019993
     (0.1, 0.5, 0.1, +0.017616),
@@ -41,7 +41,7 @@ def test_hierarchy_equals_floquet_at_gamma_zero(omega, b):
 
 
 def test_spurious_edge_mode_is_detected_and_set_aside():
-    # DESIGN.md: every n gives +0.0574 here while Floquet gives -0.0050 (stable).
+    # docs/hierarchy.md: every n gives +0.0574 here while Floquet gives -0.0050 (stable).
     for n in (4, 15, 30):
         assert float(spectral_abscissa(0.005, 1.5, 0.8, 1.0, 0.0, n)) == pytest.approx(
             0.0574, abs=2e-4
@@ -54,7 +54,7 @@ def test_spurious_edge_mode_is_detected_and_set_aside():
 
 
 def test_small_gamma_spurious_mode_is_not_reported():
-    # gamma = 0.01: the raw abscissa is +0.05 at n = 15; DESIGN.md says -0.004 once settled (n = 60)
+    # gamma = 0.01: the raw abscissa is +0.05 at n = 15; it settles at -0.004 (n = 60)
     assert float(spectral_abscissa(0.005, 1.5, 0.8, 1.0, 0.01, 15)) > 0.04
     r = hierarchy_growth_rate(0.005, 1.5, 0.8, 1.0, 0.01)
     big = hierarchy_growth_rate(0.005, 1.5, 0.8, 1.0, 0.01, truncation=60, adaptive=False)

@@ -54,7 +54,7 @@ def test_averaged_rate_at_tuning_is_the_closed_form():
 
 
 def test_averaging_boundary_approaches_the_hierarchy_as_gamma_shrinks():
-    # DESIGN.md 2b: at omega = Omega/2 the asymptotic b_crit is within 0.2 % of the hierarchy
+    # docs/hierarchy.md: at omega = Omega/2 the asymptotic b_crit is within 0.2 % of the hierarchy
     # for gamma <= 0.5, 3 % high at gamma = 1 and 23 % high at gamma = 2.
     eta, Omega, w = 0.005, 1.0, 0.5
     rel = []

@@ -79,6 +79,12 @@ def test_bridge_json(capsys):
         (["simulate", "--omega", "0.5", "--b", "0.1", "--t-end", "0"], "t_end"),
         (["simulate", "--omega", "0.5", "--b", "0.1", "--dt", "2"], "dt"),
         (["simulate", "--omega", "0.5", "--b", "0.1", "--scheme", "rk4"], "scheme"),
+        (["simulate", "--omega", "0.5", "--b", "0.1", "--noise", "pink"], "noise"),
+        (
+            ["simulate", "--omega", "0.5", "--b", "0.1", "--dt", "1e-9", "--t-end", "10"],
+            "path-steps",
+        ),
+        (["simulate", "--omega", "0.5", "--b", "0.1", "--scheme", "yoshida4"], "gamma = 0 only"),
         (["validate", "--points", "/does/not/exist.csv"], "points file"),
     ],
 )
@@ -129,9 +135,20 @@ def test_simulate_json_and_saved_run_reads_back(capsys, tmp_path):
         "estimator",
         "seed",
         "stable",
+        "scheme_variant",
+        "noise",
+        "runtime_s",
+        "compile_s",
+        "path_steps_per_s",
     ):
         assert k in d
     assert len(d["ci95"]) == 2 and d["paths"] == 256 and d["stable"] in (True, False, None)
+    assert (d["scheme"], d["scheme_variant"], d["noise"]) == (
+        "default",
+        "strang-3pt",
+        "three-point",
+    )
+    assert d["path_steps_per_s"] > 0 and d["runtime_s"] >= d["compile_s"] >= 0
     run = load_run(npz)
     assert run["meta"]["parameters"]["gamma"] == 0.5 and run["meta"]["version"]
     assert run["meta"]["result"]["growth_rate"] == d["growth_rate"]

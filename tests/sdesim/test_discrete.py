@@ -9,7 +9,7 @@ from analytic._validate import ParameterError
 from sdesim import scheme_growth_rate, step_matrix
 
 ETA = 0.005
-# Hierarchy values, DESIGN.md section 2 (n = 15 and n = 30 agree to 6 digits).
+# Hierarchy values, docs/hierarchy.md (n = 15 and n = 30 agree to 6 digits).
 REFERENCE = [
     (0.0, 0.5, 0.1, 0.019994),
     (0.1, 0.5, 0.1, 0.017616),
@@ -36,7 +36,7 @@ def test_default_scheme_bias_is_far_below_eta(gamma, omega, b, ref):
 @pytest.mark.parametrize(("gamma", "omega", "b", "ref"), REFERENCE)
 def test_euler_bias_is_omega_squared_h(gamma, omega, b, ref):
     # EM multiplies the oscillator energy by 1 + omega^2 h^2 per step: a spurious rate
-    # log(1 + omega^2 h^2) / h ~ omega^2 h (DESIGN.md section 3), proportional to h.
+    # log(1 + omega^2 h^2) / h ~ omega^2 h (docs/schemes.md), proportional to h.
     hs = np.array([0.1, 0.05, 0.025])
     bias = np.array([scheme_growth_rate("euler", ETA, omega, b, 1.0, gamma, h) for h in hs]) - ref
     np.testing.assert_allclose(bias / (omega**2 * hs), 1.0, atol=0.03)
@@ -53,3 +53,41 @@ def test_truncation_converged():
     a = scheme_growth_rate("default", ETA, 1.0, 0.3, 1.0, 1.0, 0.05, modes=30)
     b = scheme_growth_rate("default", ETA, 1.0, 0.3, 1.0, 1.0, 0.05, modes=60)
     assert abs(a - b) < 1e-10
+
+
+def test_yoshida4_recursion_at_gamma_0_is_floquet():
+    # The fourth-order step's own rate at dt = 0.05 lies within 1e-8 of Floquet's exact rate.
+    from analytic import floquet_growth_rate
+
+    exact = floquet_growth_rate(ETA, 0.5, 0.1, 1.0).growth_rate
+    assert abs(scheme_growth_rate("yoshida4", ETA, 0.5, 0.1, 1.0, 0.0, 0.05) - exact) < 1e-8
+    assert scheme_growth_rate("default", ETA, 0.5, 0.1, 1.0, 0.0, 0.05) == scheme_growth_rate(
+        "yoshida4", ETA, 0.5, 0.1, 1.0, 0.0, 0.05
+    )
+
+
+@pytest.mark.parametrize(
+    ("gamma", "omega", "b"), [(1.0, 1.0, 0.3), (1.8, 0.3, 0.9), (2.0, 2.0, 0.2)]
+)
+def test_three_point_and_gaussian_noise_share_the_limit_at_order_two(gamma, omega, b):
+    # The cheap noise changes the step's law, not its limit: the two exact rates differ by
+    # O(h^2) (the three-point law matches the normal's moments through the fifth).
+    hs = np.array([0.1, 0.05, 0.025])
+    gap = np.array(
+        [
+            scheme_growth_rate("strang-3pt", ETA, omega, b, 0.8, gamma, h)
+            - scheme_growth_rate("strang", ETA, omega, b, 0.8, gamma, h)
+            for h in hs
+        ]
+    )
+    slope = np.polyfit(np.log(hs), np.log(np.abs(gap)), 1)[0]
+    assert slope > 1.8, (slope, gap)
+
+
+def test_noise_law_enters_the_recursion():
+    # Euler with three-point increments: its own rate differs from Euler with Gaussian ones
+    # (the characteristic function replaces the Gaussian one) by far less than its bias.
+    p = (ETA, 1.0, 0.3, 1.0, 1.0, 0.05)
+    g = scheme_growth_rate("euler", *p, noise="gaussian")
+    t = scheme_growth_rate("euler", *p, noise="three-point")
+    assert g != t and abs(g - t) < 1e-3 * abs(g)

@@ -49,3 +49,98 @@ def test_coarsen_sums_the_fine_increments_in_time_order():
     want = flat.reshape(-1, 2).sum(axis=1).reshape(-1, 2)
     np.testing.assert_array_equal(coarse, want)
     assert coarse.shape == (4, 2)
+
+
+def test_fused_threefry_is_jax_threefry_bit_for_bit():
+    from jax.extend.random import threefry_2x32
+
+    rng = np.random.default_rng(0)
+    k = rng.integers(0, 2**32, size=2, dtype=np.uint32)
+    count = rng.integers(0, 2**32, size=2 * 512, dtype=np.uint32)
+    want = np.asarray(threefry_2x32((jnp.uint32(k[0]), jnp.uint32(k[1])), jnp.asarray(count)))
+    x0, x1 = noise.threefry2x32(
+        jnp.uint32(k[0]), jnp.uint32(k[1]), jnp.asarray(count[:512]), jnp.asarray(count[512:])
+    )
+    np.testing.assert_array_equal(np.concatenate([np.asarray(x0), np.asarray(x1)]), want)
+
+
+def _three_point_draws(paths: int, draws: int, dim: int = 1, seed: int = 9) -> np.ndarray:
+    """Unit three-point variables (h = 1) of ``paths`` paths over ``draws`` draws of 4 steps in
+    each of two save intervals: shape ``(steps, dim, paths)``."""
+    law = noise.ThreePointNoise()
+    fr = (1.0 / dim,) * dim
+    with jax.enable_x64(True):
+        stream = law.stream(jnp.uint32(seed), jnp.arange(paths, dtype=jnp.uint32))
+        raw = jnp.concatenate(
+            [
+                law.draw(stream, jnp.uint32(j), jnp.uint32(w), 4, dim, draws, jnp.float64)
+                for j in range(2)
+                for w in range(draws)
+            ]
+        )
+        steps = [jnp.stack(law.decode(r, float(dim), fr, jnp.float64)) for r in raw]
+    return np.asarray(jnp.stack(steps))
+
+
+def test_three_point_law_has_the_normal_moments_to_the_fifth():
+    a, p = noise.THREE_POINT_A, noise.THREE_POINT_P
+    # exact: variance 1, odd moments 0, fourth 3 to 3e-5 (the 16-bit threshold nearest 1/6)
+    assert abs(2 * p * a**2 - 1.0) < 1e-15
+    assert abs(2 * p * a**4 - 3.0) < 1e-4
+    xi = _three_point_draws(4096, 16).ravel()  # 262144 draws
+    assert set(np.unique(xi)) == {-a, 0.0, a}
+    n = xi.size
+    # sample moments within 5 standard errors: var(xi^k) = E xi^2k - (E xi^k)^2
+    for k, exact in [(1, 0.0), (2, 1.0), (3, 0.0), (4, 3.0)]:
+        se = math.sqrt((2 * p * a ** (2 * k) - exact**2) / n)
+        assert abs(np.mean(xi**k) - exact) < 5 * se, (k, np.mean(xi**k))
+    # the characteristic function used by the discrete recursion is this law's
+    u = np.array([0.3, 1.0, 2.5])
+    emp = np.mean(np.cos(np.outer(u, xi)), axis=1)
+    np.testing.assert_allclose(
+        emp, noise.ThreePointNoise().characteristic(u), atol=5 / math.sqrt(n)
+    )
+
+
+def test_three_point_variables_are_independent_across_steps_and_halves():
+    xi = _three_point_draws(8192, 4, dim=2)  # (steps, 2, paths)
+    z = xi.reshape(-1, 2)
+    assert abs(np.corrcoef(z[:, 0], z[:, 1])[0, 1]) < 4 / math.sqrt(len(z))
+    s = xi[:, 0, :]
+    lag = np.corrcoef(s[:-1].ravel(), s[1:].ravel())[0, 1]
+    assert abs(lag) < 4 / math.sqrt(s[:-1].size)
+    # the 0/+-a pattern too (xi^2 is what the rotor's turn depends on)
+    lag2 = np.corrcoef(s[:-1].ravel() ** 2, s[1:].ravel() ** 2)[0, 1]
+    assert abs(lag2) < 4 / math.sqrt(s[:-1].size)
+
+
+def test_three_point_draw_depends_on_the_seed_and_global_index_only():
+    law = noise.ThreePointNoise()
+    with jax.enable_x64(True):
+
+        def draws(idx, seed=0):
+            stream = law.stream(jnp.uint32(seed), jnp.asarray(idx, dtype=jnp.uint32))
+            return np.asarray(law.draw(stream, jnp.uint32(5), jnp.uint32(2), 4, 1, 3, jnp.float64))
+
+        many = draws(np.arange(100, 164))
+        one = draws(np.array([130]))
+        other = draws(np.array([130]), seed=1)
+    np.testing.assert_array_equal(many[..., 30], one[..., 0])
+    assert not np.array_equal(one, other)
+
+
+def test_side_streams_cannot_share_a_key_with_a_path():
+    # fold_in's counter has a zero first word; the three-point and population streams use a
+    # non-zero one, so their keys differ from every path key (a bijection per root key)
+    root = jax.random.key_data(jax.random.key(3))
+    side = np.asarray(jnp.stack(noise._side_key(root, 0x5EED, 0x5EED)))
+    path = np.asarray(jax.random.key_data(noise.path_key(3, 0x5EED)))
+    assert not np.array_equal(side, path)
+
+
+def test_get_noise_names_the_choices():
+    import pytest
+
+    with pytest.raises(ValueError, match="noise = 'uniform' is not allowed"):
+        noise.get_noise("uniform")
+    assert noise.get_noise("three-point").name == "three-point"

@@ -9,7 +9,18 @@ import pytest
 import scipy.linalg
 
 from sdesim import noise, scheme_growth_rate
-from sdesim.schemes import Params, damped_flow, default, euler, get_scheme, milstein
+from sdesim.schemes import (
+    Params,
+    damped_flow,
+    default,
+    default_deterministic,
+    euler,
+    get_scheme,
+    milstein,
+    resolve,
+    strang,
+    strang_3pt,
+)
 
 ETA = 0.005
 
@@ -47,10 +58,10 @@ def _brownian_for(db, delta, h, dim):
     return noise.coarsen(db[:, None], per, (1.0,)).reshape(-1, dim)
 
 
-@pytest.mark.parametrize("scheme", [euler, milstein, default], ids=lambda s: s.name)
+@pytest.mark.parametrize("scheme", [euler, milstein, strang], ids=lambda s: s.name)
 def test_strong_order_on_nested_grids(scheme):
     # One Brownian path per sample on a fine grid delta; every coarse grid sums its increments.
-    # Reference: the default scheme at the fine step (its strong error there is ~16x below the
+    # Reference: the Gaussian split step at the fine step (its strong error there is ~16x below the
     # finest tested h). Error: mean |th_h(T) - th_ref(T)| over 64 paths at T = 10.
     t_end, delta = 10.0, 0.1 / 128
     hs = np.array([0.1, 0.05, 0.025, 0.0125])
@@ -65,7 +76,7 @@ def test_strong_order_on_nested_grids(scheme):
         ref_h = 2 * delta
         ref = jax.vmap(
             lambda b: _solve(
-                default, params, _brownian_for(b, delta, ref_h, 2), ref_h, round(t_end / ref_h)
+                strang, params, _brownian_for(b, delta, ref_h, 2), ref_h, round(t_end / ref_h)
             )
         )(db)
         errs = []
@@ -92,10 +103,19 @@ def test_strong_order_on_nested_grids(scheme):
     [
         (default, 0.5, 0.5, 0.1),
         (default, 1.0, 1.0, 0.3),
+        (default, 1.8, 0.3, 0.9),
+        (strang, 1.0, 1.0, 0.3),
         (euler, 0.5, 0.5, 0.1),
         (euler, 1.0, 1.0, 0.3),
     ],
-    ids=["default-tongue", "default-bench", "euler-tongue", "euler-bench"],
+    ids=[
+        "strang3pt-tongue",
+        "strang3pt-bench",
+        "strang3pt-heavy",
+        "strang-bench",
+        "euler-tongue",
+        "euler-bench",
+    ],
 )
 def test_weak_order_from_exact_discrete_rates(scheme, gamma, omega, b):
     # The scheme's own growth rate (sdesim.discrete, no Monte Carlo noise) converges to the true
@@ -135,7 +155,7 @@ def test_weak_order_of_mean_q_by_common_noise(scheme):
         db = jax.vmap(
             lambda k: noise.increments(k, 0, round(t_end / delta), delta, (1.0,), jnp.float64)[:, 0]
         )(keys)
-        ref = mean_q(default, 2 * delta, db)
+        ref = mean_q(strang, 2 * delta, db)
         errs = [abs(mean_q(scheme, h, db) - ref) for h in hs]
     slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
     assert abs(slope - scheme.weak_order) < 0.2, (slope, errs)
@@ -182,3 +202,70 @@ def test_milstein_stays_bounded_over_long_runs(dtype):
     assert np.all(np.isfinite(r.log_mean_q))
     exact_euler = scheme_growth_rate("euler", 0.005, 0.5, 0.1, 1.0, 0.5, 0.05)
     assert r.ci95[0] < exact_euler < r.ci95[1]
+
+
+def test_rotor_is_the_split_step_on_the_midpoint_phase():
+    # StrangRotor carries the midpoint phase as exp(i psi) and turns it by one increment per
+    # step; StrangSplit carries psi at the step's start and adds two half-increments.  Fed the
+    # same increments (a three-point path; the split step gets them as (0, dW) halves, from a
+    # start shifted by -Omega h / 2), the two give the same (th, th') to rounding.
+    h, steps = 0.05, 400
+    with jax.enable_x64(True):
+        params = Params(*(jnp.float64(x) for x in (ETA, 0.8, 0.4, 1.1, 0.7, 0.02)))
+        law = noise.ThreePointNoise()
+        stream = law.stream(jnp.uint32(1), jnp.arange(8, dtype=jnp.uint32))
+        raw = jnp.concatenate(
+            [
+                law.draw(stream, jnp.uint32(0), jnp.uint32(w), 4, 1, 1, jnp.float64)
+                for w in range(100)
+            ]
+        )
+        dw = jnp.stack([law.decode(r, h, (1.0,), jnp.float64)[0] for r in raw])[:, None]
+        phi = jnp.linspace(0.0, 6.0, 8)
+        cr, cs = strang_3pt.prepare(params, h), strang.prepare(params, h)
+        r = strang_3pt.init(jnp.ones(8), jnp.zeros(8), phi)
+        s = strang.init(jnp.ones(8), jnp.zeros(8), phi - 0.5 * h * 1.1)
+        for n in range(steps):
+            r = strang_3pt.step(r, cr, dw[n], h)
+            s = strang.step(s, cs, jnp.stack([jnp.zeros(8), dw[n, 0]]), h)
+        np.testing.assert_allclose(np.asarray(r.theta), np.asarray(s.theta), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(
+            np.asarray(r.dtheta), np.asarray(s.dtheta), rtol=1e-9, atol=1e-12
+        )
+
+
+def test_rotor_turn_with_a_path_dependent_gamma():
+    # with_gamma recomputes the three turns: gamma = 0 gives the pure drift exp(i Omega h)
+    h = 0.05
+    with jax.enable_x64(True):
+        params = Params(*(jnp.float64(x) for x in (ETA, 0.8, 0.0, 1.1, 0.7, 0.0)))
+        c = strang_3pt.with_gamma(strang_3pt.prepare(params, h), jnp.float64(0.0))
+        s0 = strang_3pt.init(jnp.float64(1.0), jnp.float64(0.0), jnp.float64(0.4))
+        s1 = strang_3pt.step(s0, c, jnp.array([1.0]), h)
+    assert abs(np.arctan2(float(s1.y), float(s1.x)) - (0.4 + 1.1 * h)) < 1e-14
+
+
+@pytest.mark.parametrize(
+    ("scheme", "noise_name", "gamma", "want"),
+    [
+        ("default", "auto", 0.5, ("strang-3pt", "three-point")),
+        ("default", "gaussian", 0.5, ("strang", "gaussian")),
+        ("default", "auto", 0.0, ("yoshida4", None)),
+        ("euler", "auto", 0.5, ("euler", "gaussian")),
+        ("euler", "three-point", 0.5, ("euler", "three-point")),
+        ("strang", "auto", 0.5, ("strang", "gaussian")),
+    ],
+)
+def test_resolve_names_every_variant(scheme, noise_name, gamma, want):
+    sch, law = resolve(scheme, noise_name, gamma)
+    assert (sch.name, None if law is None else law.name) == want
+
+
+def test_resolve_refuses_what_a_variant_cannot_do():
+    with pytest.raises(
+        ValueError, match="noise = 'gaussian' is not allowed with scheme = 'strang-3pt'"
+    ):
+        resolve("strang-3pt", "gaussian", 0.5)
+    with pytest.raises(ValueError, match="'yoshida4' is for gamma = 0 only"):
+        resolve("yoshida4", "auto", 0.5)
+    assert default_deterministic.noise_dim == 0

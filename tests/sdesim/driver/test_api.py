@@ -16,7 +16,7 @@ from sdesim import (
 )
 
 ETA = 0.005
-# Hierarchy values, DESIGN.md section 2 (eta = 0.005, Omega = 1; n = 15 and 30 agree to 6 digits)
+# Hierarchy values, docs/hierarchy.md (eta = 0.005, Omega = 1; n = 15 and 30 agree to 6 digits)
 TABLE = {
     (0.0, 0.5, 0.1): 0.019994,
     (0.1, 0.5, 0.1): 0.017616,
@@ -26,7 +26,7 @@ TABLE = {
 
 
 def hierarchy_rate(gamma: float, omega: float, b: float) -> float:
-    """The analytic package's rate when it exists, else the DESIGN.md table."""
+    """The analytic package's rate when it exists, else the table above."""
     try:
         from analytic import growth_rate  # type: ignore[attr-defined]
     except ImportError:
@@ -157,7 +157,7 @@ def test_tail_bias_plain_underestimates_and_robust_does_not():
 @pytest.mark.slow
 def test_reference_points_default_scheme():
     # The acceptance check of issue 3: default scheme, dt = 0.05, 4096 paths, T = 1000, the four
-    # DESIGN.md points in one compiled program; the analytic rate (Floquet at gamma = 0, the
+    # reference points in one compiled program; the analytic rate (Floquet at gamma = 0, the
     # checked hierarchy otherwise) must lie inside each 95% interval, which must be narrower
     # than 1e-3.  At gamma = 0 the paths differ only by phi, the interval is ~1e-8 wide, and it
     # holds the exact rate only because the step is fourth order there and the fit removes the
@@ -194,3 +194,40 @@ def test_euler_ensemble_bias_is_omega_squared_h_against_the_hierarchy():
         exact = scheme_growth_rate("euler", *p, h)
         assert r.ci95[0] < exact < r.ci95[1], (h, r.ci95, exact)
         assert r.ci95[0] - ref < 0.5**2 * h < r.ci95[1] - ref + 0.05 * 0.5**2 * h
+
+
+def test_result_carries_its_settings_and_the_variant_that_ran():
+    pts = [(ETA, 0.5, 0.1, 1.0, 0.5), (ETA, 0.5, 0.1, 1.0, 0.0)]
+    a, b = simulate_batch(pts, paths=64, estimator="plain", seed=4, **QUICK)
+    assert a.config is b.config and a.config.paths == 64 and a.paths == 64 and a.seed == 4
+    assert (a.scheme, a.variant, a.noise) == ("default", "strang-3pt", "three-point")
+    assert (b.scheme, b.variant, b.noise) == ("default", "yoshida4", "none")
+    assert a.path_steps > 0 and a.runtime_s > a.compile_s >= 0.0
+    assert a.path_steps_per_s > 0
+
+
+def test_gaussian_noise_runs_the_strang_variant_at_its_exact_rate():
+    # noise='gaussian': two normals and a cos per step (the variant for strong-order work); its
+    # ensemble must hold its own exact discrete rate, as the three-point default does.
+    p = (ETA, 1.0, 0.3, 1.0, 1.0)
+    r = simulate(
+        *p, paths=2048, t_end=400.0, noise="gaussian", estimator="plain", seed=2, progress=False
+    )
+    assert (r.variant, r.noise) == ("strang", "gaussian")
+    exact = scheme_growth_rate("strang", *p, 0.05)
+    assert r.ci95[0] < exact < r.ci95[1], (r.ci95, exact)
+
+
+def test_three_point_ensemble_holds_its_exact_discrete_rate_at_gamma_2():
+    # gamma = 2: the largest turn of the rotor per step (gamma a sqrt(h) = 0.77 rad), near the
+    # stability boundary; the interval must hold the three-point scheme's own exact rate
+    # (sdesim.discrete with the three-point characteristic function).
+    p = (ETA, 1.0, 0.2, 1.0, 2.0)
+    r = simulate(*p, paths=4096, t_end=600.0, seed=2, progress=False)
+    exact = scheme_growth_rate("default", *p, 0.05)
+    assert r.ci95[0] < exact < r.ci95[1], (r.estimator, r.ci95, exact)
+
+
+def test_noise_must_suit_the_scheme():
+    with pytest.raises(ParameterError, match="noise = 'gaussian' is not allowed with scheme"):
+        simulate(ETA, 0.5, 0.1, 1.0, 0.5, scheme="strang-3pt", noise="gaussian", **QUICK)

@@ -1,0 +1,41 @@
+"""The Monte Carlo driver: many paths of eq. (8) (and eq. 6), in chunks, reduced on the fly.
+
+One idea a module:
+
+- :mod:`~sdesim.driver.config`: :class:`EnsembleConfig`, the validated, frozen settings;
+- :mod:`~sdesim.driver.programs`: the jit-compiled chunk programs and their reductions;
+- :mod:`~sdesim.driver.mesh`: the split of a chunk over devices and processes;
+- :mod:`~sdesim.driver.loops`: the one chunk loop and the host-side accumulators;
+- :mod:`~sdesim.driver.results`: :class:`SimulationResult` and :class:`ForcedResponse`;
+- :mod:`~sdesim.driver.api`: :func:`simulate`, :func:`simulate_batch`,
+  :func:`forced_response`.
+
+The schemes' steps live in :mod:`sdesim.schemes`, the noise in :mod:`sdesim.noise`, the
+estimators in :mod:`sdesim.estimators` and the equation itself in :mod:`sdesim.model`.
+"""
+
+from sdesim.driver.api import forced_response, simulate, simulate_batch
+from sdesim.driver.config import (
+    MAX_PATH_STEPS,
+    MAX_PHASE_STEP,
+    PARAM_NAMES,
+    EnsembleConfig,
+    make_config,
+)
+from sdesim.driver.mesh import clear_cache
+from sdesim.driver.results import ForcedResponse, SimulationOverflowError, SimulationResult
+
+__all__ = [
+    "EnsembleConfig",
+    "ForcedResponse",
+    "MAX_PATH_STEPS",
+    "MAX_PHASE_STEP",
+    "PARAM_NAMES",
+    "SimulationOverflowError",
+    "SimulationResult",
+    "clear_cache",
+    "forced_response",
+    "make_config",
+    "simulate",
+    "simulate_batch",
+]

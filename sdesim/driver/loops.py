@@ -1,0 +1,194 @@
+"""The chunk loop: one Python loop over chunks of paths, whatever the program reduces.
+
+A compiled program (:mod:`sdesim.driver.programs`) runs one chunk; the loop feeds it chunk
+after chunk of global path indices and hands each output to an *accumulator* that knows the
+reduction: :class:`PlainSums` (per-batch log-sums), :class:`PopulationCurves` (per-replica
+``log E[Q]``) or :class:`SquareSums` (``E[th^2]``).  Memory is bounded by the chunk size,
+never by the number of paths or steps.
+
+Plain blocks are merged on the host into fixed batches (block ``j`` goes to batch ``j mod
+B``) in increasing ``j``, so results are bit-identical for every chunk size and device count.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import jax.numpy as jnp
+import numpy as np
+from tqdm.auto import tqdm
+
+from sdesim._io import Stage
+from sdesim.driver.config import EnsembleConfig
+from sdesim.driver.mesh import Runner
+from sdesim.driver.programs import ProgramSpec
+from sdesim.model import Params
+from sdesim.noise import Noise
+from sdesim.schemes import Scheme
+
+__all__ = ["BATCHES", "Meter", "PlainSums", "PopulationCurves", "SquareSums", "run_chunks"]
+
+BATCHES = 32  # fixed groups of global path indices for the jackknife
+_MAX_BLOCK = 128  # paths per in-program reduction block
+
+
+@dataclass
+class Meter:
+    """What the runs of one public call cost: compilation, wall time and path-steps."""
+
+    compile_s: float = 0.0
+    run_s: float = 0.0
+    path_steps: float = 0.0
+
+    @property
+    def path_steps_per_s(self) -> float:
+        return self.path_steps / self.run_s if self.run_s > 0 else float("nan")
+
+
+def block_size(paths: int) -> int:
+    """Paths per reduction block: a power of two, at most 128, giving ~32 batches."""
+    per = max(1, math.ceil(paths / BATCHES))
+    return min(_MAX_BLOCK, 1 << (per - 1).bit_length())
+
+
+class PlainSums:
+    """Per-batch ``log sum Q``, ``log sum Q^2``, ``log max Q`` on the save grid, per point."""
+
+    reduction, label, unit = "plain", "sdesim chunks", "chunk"
+
+    def __init__(self, cfg: EnsembleConfig, n_points: int):
+        self.cfg, self.group = cfg, block_size(cfg.paths)
+        self.acc = np.full((n_points, BATCHES, cfg.n_save, 3), -np.inf)
+        self.counts = np.zeros(BATCHES, dtype=np.int64)
+        self.total = cfg.paths
+
+    def chunk_paths(self, ndev: int) -> int:
+        return _round_chunk(self.cfg.chunk, self.group * ndev, self.cfg.paths)
+
+    def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
+        out = np.moveaxis(out, 0, -2)  # (points, blocks, n_save, 3)
+        for b in range(out.shape[1]):
+            n_in = int(valid[b * self.group : (b + 1) * self.group].sum())
+            if n_in == 0:
+                continue
+            g = (first // self.group + b) % BATCHES
+            self.counts[g] += n_in
+            a = self.acc[:, g]
+            a[..., :2] = np.logaddexp(a[..., :2], out[:, b, :, :2])
+            a[..., 2] = np.maximum(a[..., 2], out[:, b, :, 2])
+
+    def result(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(stats, counts)``: stats ``(points, B, T, 3)`` with the initial state at ``t = 0``."""
+        lq0 = math.log(self.cfg.q0)
+        with np.errstate(divide="ignore"):
+            start = np.log(self.counts)[None, :, None] + np.array([1.0, 2.0, 0.0]) * lq0
+        start = np.where(self.counts[None, :, None] > 0, start, -np.inf)
+        start = np.broadcast_to(start[:, :, None, :], self.acc.shape[:2] + (1, 3))
+        return np.concatenate([start, self.acc], axis=2), self.counts
+
+
+class PopulationCurves:
+    """Per-replica ``log E[Q](t)`` by cloning, shape ``(points, replicas, T)``."""
+
+    reduction, label, unit = "robust", "sdesim populations", "population chunk"
+
+    def __init__(self, cfg: EnsembleConfig, n_points: int):
+        self.cfg, self.group = cfg, cfg.paths // cfg.replicas
+        self.acc = np.empty((n_points, cfg.replicas, cfg.n_save))
+        self.total = cfg.replicas * self.group
+
+    def chunk_paths(self, ndev: int) -> int:
+        m = self.group
+        npop = max(1, min(self.cfg.chunk, self.total) // m)
+        return -(-npop // ndev) * ndev * m  # whole populations on every device; extras dropped
+
+    def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
+        pops = first // self.group + np.arange(out.shape[-1])
+        keep = pops < self.cfg.replicas
+        self.acc[:, pops[keep]] = np.moveaxis(out, 0, -1)[:, keep]
+
+    def result(self) -> np.ndarray:
+        lq0 = math.log(self.cfg.q0)
+        curves = lq0 + np.cumsum(self.acc, axis=-1)
+        return np.concatenate([np.full(curves.shape[:-1] + (1,), lq0), curves], axis=-1)
+
+
+class SquareSums:
+    """``E[th^2](t)`` of eq. (6), shape ``(points, T)``."""
+
+    reduction, label, unit = "forced", "sdesim forced", "forced chunk"
+
+    def __init__(self, cfg: EnsembleConfig, n_points: int):
+        self.cfg, self.group = cfg, block_size(cfg.paths)
+        self.acc = np.zeros((n_points, cfg.n_save))
+        self.total = cfg.paths
+
+    chunk_paths = PlainSums.chunk_paths
+
+    def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
+        for b in range(out.shape[2]):
+            self.acc += out[:, :, b].T
+
+    def result(self) -> np.ndarray:
+        start = np.full((self.acc.shape[0], 1), self.cfg.theta0**2)
+        return np.concatenate([start, self.acc / self.cfg.paths], axis=1)
+
+
+def _round_chunk(chunk: int, group: int, paths: int) -> int:
+    c = min(chunk, math.ceil(paths / group) * group)
+    return max(group, (c // group) * group)
+
+
+def params_arrays(points: np.ndarray, eps3: float, dtype: str) -> Params:
+    eta, omega, b, big_omega, gamma = (jnp.asarray(points[:, k], dtype=dtype) for k in range(5))
+    return Params(eta, omega, b, big_omega, gamma, jnp.full(points.shape[0], eps3, dtype=dtype))
+
+
+def run_chunks(
+    acc: Any,
+    points: np.ndarray,
+    cfg: EnsembleConfig,
+    scheme: Scheme,
+    noise: Noise | None,
+    meter: Meter,
+    *,
+    progress: bool,
+    eps3: float = 0.0,
+    sync_amplitude: float = 0.0,
+) -> Any:
+    """Run every chunk of ``acc``'s paths for ``points`` and return ``acc.result()``."""
+    ndev = len(cfg.devices)
+    chunk = acc.chunk_paths(ndev)
+    spec = ProgramSpec(
+        scheme=scheme,
+        noise=noise,
+        dt=cfg.dt,
+        steps_per_save=cfg.steps_per_save,
+        n_save=cfg.n_save,
+        chunk=chunk // ndev,
+        group=acc.group,
+        points=points.shape[0],
+        dtype=cfg.dtype,
+        reduction=acc.reduction,
+        theta0=cfg.theta0,
+        dtheta0=cfg.dtheta0,
+        sync_amplitude=sync_amplitude,
+    )
+    run = Runner(spec, cfg.devices)
+    meter.compile_s += run.compile_s
+    params = params_arrays(points, eps3, cfg.dtype)
+    n_chunks = math.ceil(acc.total / chunk)
+    bar = tqdm(range(n_chunks), disable=not progress, desc=acc.label, leave=False)
+    started = time.perf_counter()
+    with Stage(acc.unit, n_chunks) as stage:
+        for c in stage.track(bar):
+            idx = np.arange(c * chunk, (c + 1) * chunk)
+            valid = idx < acc.total
+            out = run(params, np.uint32(cfg.seed), idx.astype(np.uint32), valid)
+            acc.absorb(c * chunk, out, valid)
+    meter.run_s += time.perf_counter() - started
+    meter.path_steps += float(min(n_chunks * chunk, acc.total)) * cfg.steps * points.shape[0]
+    return acc.result()

@@ -1,0 +1,122 @@
+"""Scale-out: a chunk program split over a 1-D mesh of devices, by path.
+
+Every device runs the very program a one-device run with its chunk size would run, on its own
+contiguous slice of whole blocks of global path indices (``shard_map``: no communication
+inside), and its blocks land in order along the output's block axis, so the split changes no
+number.  Under ``jax.distributed`` the mesh spans the processes; every process feeds only the
+slices of its own devices, and the (small) per-block output is gathered to every process.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax.experimental import multihost_utils
+from jax.sharding import Mesh, NamedSharding
+from jax.sharding import PartitionSpec as P
+
+from analytic._validate import ParameterError, check_int
+from sdesim.driver.programs import PROGRAMS, ProgramSpec
+from sdesim.model import Params
+
+__all__ = ["resolve_devices", "Runner", "clear_cache"]
+
+AXIS = "paths"  # the mesh axis the chunk's paths (and the reduction blocks) are split over
+_IN_SPECS = (P(), P(), P(AXIS), P(AXIS))  # params, seed, path indices, valid
+_OUT_SPECS = {
+    "plain": P(None, None, AXIS, None),
+    "robust": P(None, None, AXIS),
+    "forced": P(None, None, AXIS),
+}
+
+
+def resolve_devices(devices: Any) -> tuple[Any, ...]:
+    """``None``: every device of every process (``jax.devices()``); an int ``n``: the first ``n``
+    of them; else a sequence of ``jax.Device``."""
+    if devices is None:
+        return tuple(jax.devices())
+    if isinstance(devices, (int, np.integer)) and not isinstance(devices, bool):
+        avail = jax.devices()
+        n = check_int("devices", int(devices), lo=1, hi=len(avail))
+        return tuple(avail[:n])
+    try:
+        devs = tuple(devices)
+    except TypeError:
+        devs = ()
+    if not devs or not all(isinstance(d, jax.Device) for d in devs):
+        raise ParameterError(
+            f"devices = {devices!r} is not allowed: give None, a positive int, "
+            "or a non-empty sequence of jax.Device"
+        )
+    return devs
+
+
+def _abstract_args(spec: ProgramSpec, mesh: Mesh) -> tuple[Any, ...]:
+    rep, split = NamedSharding(mesh, P()), NamedSharding(mesh, P(AXIS))
+    f = jnp.dtype(spec.dtype)
+    n = spec.chunk * mesh.size
+    params = Params(*(jax.ShapeDtypeStruct((spec.points,), f, sharding=rep) for _ in range(6)))
+    return (
+        params,
+        jax.ShapeDtypeStruct((), jnp.uint32, sharding=rep),
+        jax.ShapeDtypeStruct((n,), jnp.uint32, sharding=split),
+        jax.ShapeDtypeStruct((n,), jnp.bool_, sharding=split),
+    )
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled(spec: ProgramSpec, devices: tuple[Any, ...]) -> tuple[Any, Mesh, float]:
+    """The program for ``spec`` split over ``devices``, compiled ahead of time, and the
+    seconds the compilation took (the cache makes later calls free)."""
+    mesh = Mesh(np.asarray(devices, dtype=object), (AXIS,))
+    body = jax.shard_map(
+        PROGRAMS[spec.reduction](spec),
+        mesh=mesh,
+        in_specs=_IN_SPECS,
+        out_specs=_OUT_SPECS[spec.reduction],
+        check_vma=False,
+    )
+    started = time.perf_counter()
+    exe = jax.jit(body).lower(*_abstract_args(spec, mesh)).compile()
+    return exe, mesh, time.perf_counter() - started
+
+
+def clear_cache() -> None:
+    """Forget the compiled programs (benchmarks time compilation with it)."""
+    _compiled.cache_clear()
+
+
+class Runner:
+    """Places a chunk's inputs on the mesh, runs the program, returns its output as numpy.
+
+    Every process of a ``jax.distributed`` run calls it with the same global inputs, in the
+    same order; each process feeds only the slices of its own devices, and the output is
+    gathered to every process, so every process merges the same blocks in the same order.
+    ``compile_s`` is the compilation this runner caused (0 when the program was cached).
+    """
+
+    def __init__(self, spec: ProgramSpec, devices: tuple[Any, ...]):
+        hits = _compiled.cache_info().hits
+        self.run, self.mesh, seconds = _compiled(spec, devices)
+        self.compile_s = 0.0 if _compiled.cache_info().hits > hits else seconds
+
+    def __call__(self, *args: Any) -> np.ndarray:
+        placed = []
+        for arg, pspec in zip(args, _IN_SPECS, strict=True):
+            sharding = NamedSharding(self.mesh, pspec)
+            placed.append(
+                jax.tree_util.tree_map(lambda a, sh=sharding: _place(np.asarray(a), sh), arg)
+            )
+        out = self.run(*placed)
+        if out.is_fully_addressable:
+            return np.asarray(out)
+        return np.asarray(multihost_utils.process_allgather(out, tiled=True))
+
+
+def _place(x: np.ndarray, sharding: NamedSharding) -> jax.Array:
+    return jax.make_array_from_callback(x.shape, sharding, lambda index: x[index])

@@ -1,0 +1,218 @@
+"""The chunk programs: one chunk of paths, for all the points of a batch, reduced on the fly.
+
+A program is ``jax.jit`` of a ``lax.scan`` over the save grid; each save interval runs the
+steps of a scheme (:mod:`sdesim.schemes`) on increments drawn a few steps at a time from the
+noise law (:mod:`sdesim.noise`) and then reduces the state to what the run keeps. The paths
+and the points are array axes (the step functions broadcast), so one program serves a whole
+batch. Three reductions, one per kind of run:
+
+``plain``
+    eq. (8) is linear in ``(th, th')``: at every save time each path is renormalised to
+    ``Q = 1`` (:func:`sdesim.model.q_form`) and ``log Q`` is carried as a log-scale, so
+    unstable runs of ``1e4`` time units neither overflow nor underflow; per block of
+    consecutive global path indices the program keeps ``log sum Q``, ``log sum Q^2`` and
+    ``log max Q``.
+``robust``
+    the same, with the cloning step of :func:`sdesim.estimators.cloning_step` per replica
+    population: ``log mean(w)`` per population, then resampling.
+``forced``
+    eq. (6) is affine, so no renormalisation: per block, ``sum th^2``.
+
+Sums over paths are pairwise elementwise adds in a fixed order
+(:func:`sdesim.estimators.tree_sum`), so a
+block's statistics do not depend on the chunk size or the number of points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+from jax import lax
+
+from sdesim import noise as noise_mod
+from sdesim.estimators import cloning_step, tree_sum
+from sdesim.model import Params, q_form, synchronised_gamma
+from sdesim.noise import Noise
+from sdesim.schemes import Scheme
+
+__all__ = ["ProgramSpec", "PROGRAMS", "block_stats"]
+
+# Draws of at most this many steps run unrolled, longer ones as a rolled scan: unrolling a
+# save interval's 20 steps (or scan(unroll=k)) measured 1.2-1.6x slower on the CPU.
+_UNROLL = 4
+
+
+@dataclass(frozen=True)
+class ProgramSpec:
+    """Static configuration of one compiled chunk program (a cache key).
+
+    ``chunk`` is the chunk of *one* device; ``group`` is the paths per reduction block
+    (``plain``, ``forced``) or per replica population (``robust``).
+    """
+
+    scheme: Scheme
+    noise: Noise | None
+    dt: float
+    steps_per_save: int
+    n_save: int
+    chunk: int
+    group: int
+    points: int
+    dtype: str
+    reduction: str  # 'plain' | 'robust' | 'forced'
+    theta0: float
+    dtheta0: float
+    sync_amplitude: float = 0.0  # forced runs: synchronised_gamma with this A_sync; 0 = off
+
+    @property
+    def steps_per_draw(self) -> int:
+        if self.noise is None:
+            return self.steps_per_save
+        return self.noise.steps_per_draw(self.steps_per_save)
+
+
+def _initial(spec: ProgramSpec, params: Params, seed: jax.Array, indices: jax.Array):
+    dt = jnp.dtype(spec.dtype)
+    sch = spec.scheme
+    coeffs = sch.prepare(Params(*(p[:, None] for p in params)), spec.dt)
+    phi = jax.vmap(lambda i: noise_mod.initial_phase(noise_mod.path_key(seed, i), dt))(indices)
+    shape = (spec.points, spec.chunk)
+    th = jnp.full(shape, spec.theta0, dtype=dt)
+    v = jnp.full(shape, spec.dtheta0, dtype=dt)
+    state = sch.init(th, v, jnp.broadcast_to(phi, shape))
+    stream = None if spec.noise is None else spec.noise.stream(seed, indices)
+    return coeffs, stream, state
+
+
+def _steps(spec: ProgramSpec, coeffs: Any, state: Any, raw: Any, n: int, gamma_of: Any) -> Any:
+    """``n`` steps on the raw numbers ``raw`` of one draw (``(n, dim, chunk)``, or ``None``
+    when the scheme takes no noise), each step's increments decoded inside the loop body."""
+    sch, dtype = spec.scheme, jnp.dtype(spec.dtype)
+
+    def one(s, r):
+        c = coeffs if gamma_of is None else sch.with_gamma(coeffs, gamma_of(s))
+        dw = None if r is None else spec.noise.decode(r, spec.dt, sch.noise_fractions, dtype)
+        return sch.step(s, c, dw, spec.dt)
+
+    if n <= _UNROLL:
+        for k in range(n):
+            state = one(state, None if raw is None else raw[k])
+        return state
+    xs = jnp.zeros((n,), dtype) if raw is None else raw
+    state, _ = lax.scan(lambda s, r: (one(s, None if raw is None else r), None), state, xs)
+    return state
+
+
+def _advance(spec: ProgramSpec, coeffs: Any, stream: Any, state: Any, j: Any, gamma_of=None):
+    """Run the ``steps_per_save`` steps of save interval ``j`` for the whole chunk.
+
+    The interval is cut into draws of :attr:`ProgramSpec.steps_per_draw` steps (and a
+    shorter last one); ``gamma_of(state)``, when given, sets each path's phase noise at every
+    step (the synchronisation law of :func:`sdesim.forced_response`).
+    """
+    per, total = spec.steps_per_draw, spec.steps_per_save
+    full, rest = divmod(total, per)
+    draws = full + (rest > 0)
+    dim, dtype = spec.scheme.noise_dim, jnp.dtype(spec.dtype)
+
+    def draw(w, n):
+        if spec.noise is None:
+            return None
+        return spec.noise.draw(stream, j, w, n, dim, draws, dtype)
+
+    def body(s, w):
+        return _steps(spec, coeffs, s, draw(w, per), per, gamma_of), None
+
+    if full == 1:
+        state, _ = body(state, jnp.uint32(0))
+    elif full > 1:
+        state, _ = lax.scan(body, state, jnp.arange(full, dtype=jnp.uint32))
+    if rest:
+        state = _steps(spec, coeffs, state, draw(jnp.uint32(full), rest), rest, gamma_of)
+    return state
+
+
+def block_stats(logq: jax.Array, block: int) -> jax.Array:
+    """Per block of ``block`` paths: ``log sum Q``, ``log sum Q^2``, ``log max Q``."""
+    x = logq.reshape(logq.shape[:-1] + (-1, block))
+    m = jnp.max(x, axis=-1, keepdims=True)
+    ms = jnp.where(jnp.isfinite(m), m, 0.0)
+    s1 = jnp.log(tree_sum(jnp.exp(x - ms))) + ms[..., 0]
+    s2 = jnp.log(tree_sum(jnp.exp(2 * (x - ms)))) + 2 * ms[..., 0]
+    return jnp.stack([s1, s2, m[..., 0]], axis=-1)
+
+
+def _plain(spec: ProgramSpec):
+    def run(params: Params, seed: jax.Array, indices: jax.Array, valid: jax.Array):
+        sch = spec.scheme
+        coeffs, stream, state = _initial(spec, params, seed, indices)
+        log0 = jnp.log(q_form(*sch.observe(state)))
+
+        def outer(carry, j):
+            state, log_scale = carry
+            state = _advance(spec, coeffs, stream, state, j)
+            q = q_form(*sch.observe(state))
+            log_scale = log_scale + jnp.log(q)
+            state = sch.wrap(sch.rescale(state, lax.rsqrt(q)))
+            logq = jnp.where(valid, log_scale, -jnp.inf)
+            return (state, log_scale), block_stats(logq, spec.group)
+
+        _, out = lax.scan(outer, (state, log0), jnp.arange(spec.n_save, dtype=jnp.uint32))
+        return out  # (n_save, points, chunk // group, 3)
+
+    return run
+
+
+def _robust(spec: ProgramSpec):
+    m = spec.group
+
+    def run(params: Params, seed: jax.Array, indices: jax.Array, valid: jax.Array):
+        sch = spec.scheme
+        dt = jnp.dtype(spec.dtype)
+        coeffs, stream, state = _initial(spec, params, seed, indices)
+        pkeys = jax.vmap(lambda p: noise_mod.population_key(seed, p))(indices[::m] // m)
+        state = sch.rescale(state, lax.rsqrt(q_form(*sch.observe(state))))
+
+        def outer(state, j):
+            state = _advance(spec, coeffs, stream, state, j)
+            q = q_form(*sch.observe(state))
+            u = jax.vmap(lambda k: jax.random.uniform(jax.random.fold_in(k, j), (), dtype=dt))(
+                pkeys
+            )
+            log_mean_w, pick = cloning_step(q, u, m)
+            state = jax.tree_util.tree_map(pick, sch.rescale(state, lax.rsqrt(q)))
+            return sch.wrap(state), log_mean_w
+
+        _, out = lax.scan(outer, state, jnp.arange(spec.n_save, dtype=jnp.uint32))
+        return out  # (n_save, points, chunk // group)
+
+    return run
+
+
+def _forced(spec: ProgramSpec):
+    def run(params: Params, seed: jax.Array, indices: jax.Array, valid: jax.Array):
+        sch = spec.scheme
+        coeffs, stream, state = _initial(spec, params, seed, indices)
+        gamma_of = None
+        if spec.sync_amplitude > 0.0:
+            gamma0, omega = params.gamma[:, None], params.omega[:, None]
+
+            def gamma_of(s):
+                return synchronised_gamma(gamma0, *sch.observe(s), omega, spec.sync_amplitude)
+
+        def outer(state, j):
+            state = _advance(spec, coeffs, stream, state, j, gamma_of)
+            th = jnp.where(valid, sch.observe(state)[0], 0.0)
+            sq = tree_sum((th * th).reshape(th.shape[:-1] + (-1, spec.group)))
+            return sch.wrap(state), sq
+
+        _, out = lax.scan(outer, state, jnp.arange(spec.n_save, dtype=jnp.uint32))
+        return out  # (n_save, points, chunk // group)
+
+    return run
+
+
+PROGRAMS = {"plain": _plain, "robust": _robust, "forced": _forced}

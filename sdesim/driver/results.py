@@ -1,0 +1,131 @@
+"""What an ensemble run returns: its settings in one field, its statistics beside them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sdesim.driver.config import EnsembleConfig
+from sdesim.estimators import GrowthRateEstimate, TailDiagnostics
+from sdesim.model import lateral_displacement_mm
+
+__all__ = ["ForcedResponse", "SimulationResult", "SimulationOverflowError", "stable", "forced"]
+
+
+class SimulationOverflowError(ArithmeticError):
+    """A forced run (eq. 6, no renormalisation) overflowed: the message says when."""
+
+
+@dataclass(frozen=True)
+class ForcedResponse:
+    """RMS response of the forced eq. (6) over paths, on the save grid.
+
+    Attributes
+    ----------
+    times : shape ``(T,)`` [model time].
+    rms_theta : shape ``(T,)``, ``sqrt(E[th(t)^2])`` [rad]; convert to lateral deck displacement
+        with :meth:`displacement_mm`.
+    eps3 : forcing amplitude used.
+    paths : number of paths.
+    """
+
+    times: np.ndarray
+    rms_theta: np.ndarray
+    eps3: float
+    paths: int
+
+    def displacement_mm(self, l1_sin_theta0: float) -> np.ndarray:
+        """RMS lateral displacement of the deck centre [mm]
+        (:func:`sdesim.model.lateral_displacement_mm`)."""
+        return lateral_displacement_mm(self.rms_theta, l1_sin_theta0)
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Monte Carlo estimate of the growth rate of ``E[Q]`` at one parameter point.
+
+    Attributes
+    ----------
+    growth_rate : estimate of ``Lambda`` [1/time].
+    ci95 : 95% interval ``(low, high)``.
+    stable : ``True`` if the interval lies below 0, ``False`` above, ``None`` if it holds 0.
+    estimator : ``'plain'`` or ``'robust'``, the one used.
+    estimator_reason : why (for ``'auto'``: the tail diagnostic).
+    params : ``{'eta', 'omega', 'b', 'Omega', 'gamma'}``.
+    config : the run's settings (:class:`~sdesim.driver.EnsembleConfig`), shared by the
+        points of a batch; ``paths``, ``t_end``, ``dt``, ``save_every``, ``scheme``,
+        ``seed``, ``dtype`` read through to it.
+    variant : the scheme variant that ran this point (``'strang-3pt'``, ``'yoshida4'``, ...).
+    noise : the noise law it ran with (``'three-point'``, ``'gaussian'``, ``'none'``).
+    times : shape ``(T,)``, the save grid ``0, save_every, ..., t_end``.
+    log_mean_q : shape ``(T,)``, ``log E[Q](t)`` of the estimator used.
+    group_log_mean_q : shape ``(G, T)``, per-batch (plain) or per-replica (robust) curves.
+    estimate : the full :class:`~sdesim.estimators.GrowthRateEstimate` used.
+    plain : the plain estimate (also when the robust one was used, for comparison).
+    diagnostics : tail diagnostics of the plain run at the window's end.
+    forced : the forced response when ``forced=True``, else ``None``.
+    runtime_s : wall time of the call that made it (all its points; compilation included).
+    compile_s : the part of ``runtime_s`` spent compiling.
+    path_steps : path-steps that call simulated (all points and runs).
+    """
+
+    growth_rate: float
+    ci95: tuple[float, float]
+    stable: bool | None
+    estimator: str
+    estimator_reason: str
+    params: dict[str, float]
+    config: EnsembleConfig = field(repr=False)
+    variant: str
+    noise: str
+    times: np.ndarray = field(repr=False)
+    log_mean_q: np.ndarray = field(repr=False)
+    group_log_mean_q: np.ndarray = field(repr=False)
+    estimate: GrowthRateEstimate = field(repr=False)
+    plain: GrowthRateEstimate | None = field(repr=False)
+    diagnostics: TailDiagnostics | None = field(repr=False)
+    forced: ForcedResponse | None = field(repr=False, default=None)
+    runtime_s: float = field(repr=False, default=float("nan"))
+    compile_s: float = field(repr=False, default=0.0)
+    path_steps: float = field(repr=False, default=0.0)
+
+    @property
+    def half_width(self) -> float:
+        return 0.5 * (self.ci95[1] - self.ci95[0])
+
+    @property
+    def path_steps_per_s(self) -> float:
+        """Throughput of the call, compilation apart."""
+        run = self.runtime_s - self.compile_s
+        return self.path_steps / run if run > 0 else float("nan")
+
+    paths = property(lambda self: self.config.paths, doc="paths per point")
+    t_end = property(lambda self: self.config.t_end, doc="end time, on the save grid")
+    dt = property(lambda self: self.config.dt, doc="time step")
+    save_every = property(lambda self: self.config.save_every, doc="save interval")
+    scheme = property(lambda self: self.config.scheme, doc="the scheme asked for")
+    seed = property(lambda self: self.config.seed, doc="seed")
+    dtype = property(lambda self: self.config.dtype, doc="float64 or float32")
+
+
+def stable(ci: tuple[float, float]) -> bool | None:
+    """The verdict of an interval: below 0 stable, above 0 unstable, else ``None``."""
+    if ci[1] < 0:
+        return True
+    if ci[0] > 0:
+        return False
+    return None
+
+
+def forced(times: np.ndarray, mean_sq: np.ndarray, eps3: float, paths: int) -> ForcedResponse:
+    """The :class:`ForcedResponse` of ``E[th^2]`` on the grid, or the overflow as an error."""
+    bad = ~np.isfinite(mean_sq)
+    if np.any(bad):
+        t_bad = float(times[np.argmax(bad)])
+        raise SimulationOverflowError(
+            f"the forced response (eq. 6) overflowed at t = {t_bad:g}: forced runs are not "
+            "renormalised (the equation is affine), so use them for stable points or moderate "
+            "growth; shorten t_end, or use dtype='float64'"
+        )
+    return ForcedResponse(times=times, rms_theta=np.sqrt(mean_sq), eps3=eps3, paths=paths)
