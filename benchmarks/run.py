@@ -124,18 +124,20 @@ def record(tool, paths, t_end, dt, dtype, wall, cpu_s, compile_s, rate=None, hw=
 
 
 def sdesim_run(scheme, paths, t_end, dt, dtype, devices, **kw):
-    kw = dict(
-        paths=paths,
-        t_end=float(t_end),
-        dt=dt,
-        scheme=scheme,
-        estimator="plain",
-        dtype=dtype,
-        progress=False,
-        devices=devices,
-        chunk=max(4096, paths),
+    """A user's call: the package's defaults (chunk included) but for what is named here."""
+    kw = {
+        **dict(
+            paths=paths,
+            t_end=float(t_end),
+            dt=dt,
+            scheme=scheme,
+            estimator="plain",
+            dtype=dtype,
+            progress=False,
+            devices=devices,
+        ),
         **kw,
-    )
+    }
     return lambda: simulate_batch([PT], **kw)[0]
 
 
@@ -232,9 +234,14 @@ def ideas(quick: bool):
     n = 16384
     base = None
     for idea, kw in [
-        ("default, as adopted (save every 1)", {}),
-        ("fewer saves: save every 5", {"save_every": 5.0}),
+        ("default, as adopted (save every 1, chunk 8192)", {}),
+        (
+            "fewer saves: save every 5 (a choice of the user's: changes the grid)",
+            {"save_every": 5.0},
+        ),
         ("save every 0.25", {"save_every": 0.25}),
+        ("chunk 4096", {"chunk": 4096}),
+        ("chunk 16384", {"chunk": 16384}),
     ]:
         with jax.enable_x64(True):
             fn = sdesim_run("default", n, t_end, 0.05, "float64", None, **kw)
@@ -345,18 +352,31 @@ def work_precision(quick: bool):
     measured_work_precision(next(r for r in RESULTS["work_precision"] if r["tool"] == ref["tool"]))
 
 
+#: The measured run saves every 5 time units: at h = 0.2 a save every time unit would come
+#: every 5 steps, and a save costs about as much as 60 steps on the CPU.
+WP_SAVE_EVERY = 5.0
+
+
 def measured_work_precision(plan: dict) -> None:
     """The headline, measured: a user's real runs of ``simulate`` at the extrapolation's step,
-    from a cold cache (compilation counted), doubling the paths until ``|rate - hierarchy| +
+    from a cold cache (compilation counted).  The paths are planned so that the half-width is
+    ``(TOL - bias) / 1.5`` (the extrapolation's ``TOL - bias`` leaves about even odds that the
+    sampling error pushes the total past TOL), and doubled until ``|rate - hierarchy| +
     half-width <= TOL`` (at most four runs); the time is the sum of the runs."""
     hier = analytic.growth_rate(*PT).growth_rate
     clear_cache()
-    total, paths, tries, err, r = 0.0, plan["paths"], 0, math.inf, None
+    paths = math.ceil(plan["paths"] * 1.5**2)
+    total, tries, err, r = 0.0, 0, math.inf, None
     while err > TOL and tries < 4:
         with jax.enable_x64(True):
             r, w, c = timed(
                 lambda n=paths: simulate_batch(
-                    [PT], paths=n, t_end=1000.0, dt=plan["dt"], progress=False, chunk=n
+                    [PT],
+                    paths=n,
+                    t_end=1000.0,
+                    dt=plan["dt"],
+                    save_every=WP_SAVE_EVERY,
+                    progress=False,
                 )[0]
             )
         total, tries = total + w, tries + 1
@@ -367,7 +387,7 @@ def measured_work_precision(plan: dict) -> None:
     assert r is not None
     RESULTS["work_precision"].append(
         dict(
-            tool="sdesim default (direct runs)",
+            tool=f"sdesim default (direct runs, save every {WP_SAVE_EVERY:g})",
             time_s=total,
             dt=plan["dt"],
             paths=r.paths,

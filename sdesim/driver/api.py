@@ -165,7 +165,7 @@ def simulate_batch(
     save_every: float = 1.0,
     progress: bool = True,
     window: tuple[float, float] | None = None,
-    chunk: int = 4096,
+    chunk: int = 8192,
     replicas: int = 16,
     theta0: float = 1.0,
     dtheta0: float = 0.0,
@@ -280,7 +280,8 @@ def simulate(
     save_every : save interval (rounded to whole steps); renormalisation happens there too (1).
     progress : tqdm bar over chunks.
     window : fitting window ``(t0, t1)``; default the second half of ``[0, t_end]``.
-    chunk : paths per compiled chunk (memory bound); results do not depend on it (4096).
+    chunk : paths per compiled chunk (memory bound); results do not depend on it (8192;
+        the fastest on two CPU cores, benchmarks/RESULTS.md).
     replicas : replica populations of the cloning estimator (``paths // replicas`` each; 16).
     theta0, dtheta0 : initial state (default ``th = 1, th' = 0``).
     devices : jax devices the paths are split over: ``None`` (default) for all of them, i.e.
@@ -325,7 +326,7 @@ def forced_response(
     dtype: str = "float64",
     save_every: float = 1.0,
     progress: bool = True,
-    chunk: int = 4096,
+    chunk: int = 8192,
     theta0: float = 0.0,
     dtheta0: float = 0.0,
     devices: Any = None,

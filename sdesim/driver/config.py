@@ -77,7 +77,7 @@ class EnsembleConfig:
     steps_per_save: int
     n_save: int
     paths: int
-    chunk: int = 4096
+    chunk: int = 8192
     dtype: str = "float64"
     seed: int = 0
     estimator: str = "auto"

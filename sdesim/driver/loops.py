@@ -84,8 +84,10 @@ class PlainSums:
         """``(stats, counts)``: stats ``(points, B, T, 3)`` with the initial state at ``t = 0``."""
         lq0 = math.log(self.cfg.q0)
         with np.errstate(divide="ignore"):
-            start = np.log(self.counts)[None, :, None] + np.array([1.0, 2.0, 0.0]) * lq0
-        start = np.where(self.counts[None, :, None] > 0, start, -np.inf)
+            log_n = np.log(self.counts)[None, :, None]  # -inf for an empty batch
+        start = np.concatenate(
+            [log_n + lq0, log_n + 2 * lq0, np.where(log_n > -np.inf, lq0, log_n)], -1
+        )
         start = np.broadcast_to(start[:, :, None, :], self.acc.shape[:2] + (1, 3))
         return np.concatenate([start, self.acc], axis=2), self.counts
 

@@ -7,11 +7,11 @@ and the points are array axes (the step functions broadcast), so one program ser
 batch. Three reductions, one per kind of run:
 
 ``plain``
-    eq. (8) is linear in ``(th, th')``: at every save time each path is renormalised to
-    ``Q = 1`` (:func:`sdesim.model.q_form`) and ``log Q`` is carried as a log-scale, so
-    unstable runs of ``1e4`` time units neither overflow nor underflow; per block of
-    consecutive global path indices the program keeps ``log sum Q``, ``log sum Q^2`` and
-    ``log max Q``.
+    eq. (8) is linear in ``(th, th')``: at every save time each path is renormalised by a
+    power of two to ``Q`` in ``[1/2, 2)`` (:func:`sdesim.model.q_form`, :func:`split_octaves`)
+    and the exponent is carried as an integer, so unstable runs of ``1e4`` time units neither
+    overflow nor underflow; per block of consecutive global path indices the program keeps
+    ``log sum Q``, ``log sum Q^2`` and ``log max Q``.
 ``robust``
     the same, with the cloning step of :func:`sdesim.estimators.cloning_step` per replica
     population: ``log mean(w)`` per population, then resampling.
@@ -135,32 +135,54 @@ def _advance(spec: ProgramSpec, coeffs: Any, stream: Any, state: Any, j: Any, ga
     return state
 
 
-def block_stats(logq: jax.Array, block: int) -> jax.Array:
-    """Per block of ``block`` paths: ``log sum Q``, ``log sum Q^2``, ``log max Q``."""
-    x = logq.reshape(logq.shape[:-1] + (-1, block))
-    m = jnp.max(x, axis=-1, keepdims=True)
-    ms = jnp.where(jnp.isfinite(m), m, 0.0)
-    s1 = jnp.log(tree_sum(jnp.exp(x - ms))) + ms[..., 0]
-    s2 = jnp.log(tree_sum(jnp.exp(2 * (x - ms)))) + 2 * ms[..., 0]
-    return jnp.stack([s1, s2, m[..., 0]], axis=-1)
+def split_octaves(q: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """``q = r 4^k`` with ``r`` in ``[1/2, 2)``: ``(k, r)`` from the float's exponent bits.
+
+    Renormalising a path by the exact power of two ``2^-k`` and keeping ``k`` as an integer
+    costs no ``log`` and no rounding, and a path's ``log Q`` is never formed.
+    """
+    _, e = jnp.frexp(q)  # q = m 2^e, m in [1/2, 1)
+    k = jnp.floor_divide(e, 2)
+    return k, jnp.ldexp(q, -2 * k)
+
+
+_LN2 = 0.6931471805599453
+
+
+def block_stats(octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int) -> jax.Array:
+    """Per block of ``block`` paths, with ``Q_i = 2^octaves_i r_i``: ``log sum Q``,
+    ``log sum Q^2``, ``log max Q`` (``-inf`` for a block without valid paths).
+
+    The paths are summed as ``r_i 2^(octaves_i - max octaves)``, so one ``log`` a block
+    suffices and the sums neither overflow nor underflow where it matters.
+    """
+    lowest = jnp.iinfo(octaves.dtype).min // 4
+    e = jnp.where(valid, octaves, lowest).reshape(octaves.shape[:-1] + (-1, block))
+    x = jnp.where(valid, r, 0.0).reshape(e.shape)
+    top = jnp.max(e, axis=-1, keepdims=True)
+    w = jnp.ldexp(x, e - top)  # <= 2, exact but for underflow of negligible paths
+    shift = top[..., 0].astype(r.dtype) * _LN2
+    s1 = jnp.log(tree_sum(w)) + shift
+    s2 = jnp.log(tree_sum(w * w)) + 2 * shift
+    mx = jnp.log(jnp.max(w, axis=-1)) + shift
+    return jnp.stack([s1, s2, mx], axis=-1)
 
 
 def _plain(spec: ProgramSpec):
     def run(params: Params, seed: jax.Array, indices: jax.Array, valid: jax.Array):
         sch = spec.scheme
         coeffs, stream, state = _initial(spec, params, seed, indices)
-        log0 = jnp.log(q_form(*sch.observe(state)))
+        octaves = jnp.zeros(state[0].shape, jnp.int32)  # Q = 2^octaves Q(state)
 
         def outer(carry, j):
-            state, log_scale = carry
+            state, octaves = carry
             state = _advance(spec, coeffs, stream, state, j)
-            q = q_form(*sch.observe(state))
-            log_scale = log_scale + jnp.log(q)
-            state = sch.wrap(sch.rescale(state, lax.rsqrt(q)))
-            logq = jnp.where(valid, log_scale, -jnp.inf)
-            return (state, log_scale), block_stats(logq, spec.group)
+            k, r = split_octaves(q_form(*sch.observe(state)))
+            octaves = octaves + 2 * k
+            state = sch.wrap(sch.rescale(state, jnp.ldexp(jnp.ones_like(r), -k)))
+            return (state, octaves), block_stats(octaves, r, valid, spec.group)
 
-        _, out = lax.scan(outer, (state, log0), jnp.arange(spec.n_save, dtype=jnp.uint32))
+        _, out = lax.scan(outer, (state, octaves), jnp.arange(spec.n_save, dtype=jnp.uint32))
         return out  # (n_save, points, chunk // group, 3)
 
     return run
