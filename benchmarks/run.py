@@ -663,7 +663,8 @@ def write_md(path: Path, quick: bool):
         "Work-precision: wall time to |rate - hierarchy| + CI half-width <= 2e-4 at T = 1000 "
         f"(hierarchy {analytic.growth_rate(*PT).growth_rate:.6g}); "
         "the rows marked extrapolated are computed from the throughput above and each scheme's "
-        "exact discrete bias (see run.py), not run; the row marked measured is real runs.",
+        "exact discrete bias (see run.py), not run; the row marked measured is real runs, and its "
+        "bias column is the error |rate - hierarchy| the run reached.",
         "",
         "| tool | time s | vs default | h | paths | bias | half-width | how |",
         "|---|---|---|---|---|---|---|---|",

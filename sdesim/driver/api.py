@@ -280,8 +280,8 @@ def simulate(
     save_every : save interval (rounded to whole steps); renormalisation happens there too (1).
     progress : tqdm bar over chunks.
     window : fitting window ``(t0, t1)``; default the second half of ``[0, t_end]``.
-    chunk : paths per compiled chunk (memory bound); results do not depend on it (8192;
-        the fastest on two CPU cores, benchmarks/RESULTS.md).
+    chunk : paths per compiled chunk, over all devices (a memory bound); results do not
+        depend on it (8192).
     replicas : replica populations of the cloning estimator (``paths // replicas`` each; 16).
     theta0, dtheta0 : initial state (default ``th = 1, th' = 0``).
     devices : jax devices the paths are split over: ``None`` (default) for all of them, i.e.
