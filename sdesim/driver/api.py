@@ -82,32 +82,32 @@ def _plain_pass(pts, cfg, sch, law, meter, progress):
 def _estimate(pts, cfg, sch, law, meter, progress) -> list[_PointEstimate]:
     """Each point's growth rate with the estimator ``cfg.estimator`` asks for (``auto``: the
     plain one unless its tail diagnostic fails, then a second, cloning run)."""
-    n = len(pts)
-    res: list[_PointEstimate | None] = [None] * n
-    robust = list(range(n)) if cfg.estimator == "robust" else []
-    plain: list[Any] = [None] * n
-    if cfg.estimator != "robust":
-        plain = _plain_pass(pts, cfg, sch, law, meter, progress)
-        for p, (est, diag, mean, curves) in enumerate(plain):
+    res: dict[int, _PointEstimate] = {}
+    # points for the cloning run: point -> (plain estimate, diagnostics, why), as far as known
+    cloned: dict[int, tuple[Any, Any, str]] = {}
+    if cfg.estimator == "robust":
+        cloned = {p: (None, None, "requested") for p in range(len(pts))}
+    else:
+        for p, (est, diag, mean, curves) in enumerate(
+            _plain_pass(pts, cfg, sch, law, meter, progress)
+        ):
             use, why = needs_robust(diag) if cfg.estimator == "auto" else (False, "requested")
             if use:
-                robust.append(p)
-                plain[p] = (est, diag, why)
+                cloned[p] = (est, diag, why)
             else:
                 res[p] = _PointEstimate(est, est, diag, "plain", why, mean, curves)
-    if robust:
-        curves = run_chunks(
-            PopulationCurves(cfg, len(robust)), pts[robust], cfg, sch, law, meter, progress=progress
-        )
-        for k, p in enumerate(robust):
+    if cloned:
+        idx = list(cloned)
+        acc = PopulationCurves(cfg, len(idx))
+        curves = run_chunks(acc, pts[idx], cfg, sch, law, meter, progress=progress)
+        for k, p in enumerate(idx):
             est = cloning_estimate(
                 cfg.times, curves[k], cfg.window, harmonics(pts[p, 3], pts[p, 4])
             )
-            first, diag, why = (None, None, "requested") if plain[p] is None else plain[p][:3]
-            res[p] = _PointEstimate(
-                est, first, diag, "robust", why, curves[k].mean(axis=0), curves[k]
-            )
-    return res  # type: ignore[return-value]
+            first, diag, why = cloned[p]
+            mean = curves[k].mean(axis=0)
+            res[p] = _PointEstimate(est, first, diag, "robust", why, mean, curves[k])
+    return [res[p] for p in range(len(pts))]
 
 
 def _with_step_bias(res, pts, cfg, sch, meter) -> list[_PointEstimate]:
