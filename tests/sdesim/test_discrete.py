@@ -86,8 +86,10 @@ def test_three_point_and_gaussian_noise_share_the_limit_at_order_two(gamma, omeg
 
 def test_noise_law_enters_the_recursion():
     # Euler with three-point increments: its own rate differs from Euler with Gaussian ones
-    # (the characteristic function replaces the Gaussian one) by far less than its bias.
+    # (the characteristic function replaces the Gaussian one), but only through the moments
+    # beyond the fifth, an O(h^2) effect (3e-6 of the rate here; bound 1e-4),
+    # and the rate itself is dominated by Euler's omega^2 h = 0.05.
     p = (ETA, 1.0, 0.3, 1.0, 1.0, 0.05)
     g = scheme_growth_rate("euler", *p, noise="gaussian")
     t = scheme_growth_rate("euler", *p, noise="three-point")
-    assert g != t and abs(g - t) < 1e-3 * abs(g)
+    assert g != t and abs(g - t) < 1e-4 * abs(g)
