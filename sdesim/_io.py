@@ -140,6 +140,21 @@ def read_csv(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
     return {n: data[:, i] for i, n in enumerate(names)}, meta
 
 
+def check_figure_path(name: str, path: str | os.PathLike) -> None:
+    """Refuse, before any work, a figure file whose suffix matplotlib cannot write."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    from analytic._validate import ParameterError
+
+    formats = sorted(FigureCanvasBase.get_supported_filetypes())
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    if fmt not in formats:
+        raise ParameterError(
+            f"{name} = {str(path)!r} is not a figure file matplotlib can write: its suffix must "
+            f"be one of {', '.join('.' + f for f in formats)}"
+        )
+
+
 def save_figure(fig: Any, path: str | os.PathLike, **kw: Any) -> Path:
     """Save a matplotlib figure atomically (format from the suffix)."""
     fmt = Path(path).suffix.lstrip(".") or "png"

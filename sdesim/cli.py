@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from analytic._validate import ParameterError
-from sdesim.cli_args import EXIT_BAD_INPUT, build_parser
+from sdesim.cli_args import EXIT_BAD_INPUT, as_typed, build_parser
 
 EXIT_INTERRUPTED = 130
 
@@ -432,15 +432,29 @@ def _one_cpu_device_per_core() -> None:
         pass
 
 
+def _check_figures(a: argparse.Namespace) -> None:
+    """Every figure flag's file, checked before the work it would end."""
+    from sdesim._io import check_figure_path
+
+    flags = {"plot": "--plot", **({"out": "--out"} if a.command == "chart" else {})}
+    for attr, flag in flags.items():
+        if getattr(a, attr, None) is not None:
+            check_figure_path(flag, getattr(a, attr))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     if argv is None:
         _one_cpu_device_per_core()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        _check_figures(args)
         out = COMMANDS[args.command](args)
     except ParameterError as exc:
-        print(f"sdesim {args.command}: error: {exc}", file=sys.stderr)
+        print(
+            f"sdesim {args.command}: error: {as_typed(str(exc), parser, args.command)}",
+            file=sys.stderr,
+        )
         return EXIT_BAD_INPUT
     except KeyboardInterrupt as exc:
         where = f" ({exc})" if str(exc) else ""

@@ -8,17 +8,30 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 from collections.abc import Callable
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from sdesim.schemes import NOISE_CHOICES, SCHEME_CHOICES
 
 EXIT_BAD_INPUT = 2
 
 
+#: What argparse should take for a negative number, not an option: ``-1``, ``-.5``,
+#: ``-1e-300``, ``-inf`` (argparse's own pattern misses the exponent forms).
+_NEGATIVE_NUMBER = re.compile(
+    r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE
+)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (and exit status 2), not a usage dump."""
+    """argparse, but a usage error is one line (and exit status 2), not a usage dump, and a
+    negative number in any notation is a value."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
@@ -188,3 +201,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_common(p)
     return parser
+
+
+def as_typed(message: str, parser: argparse.ArgumentParser, command: str) -> str:
+    """A library message with its parameter names as the flags the user typed (``t_end`` ->
+    ``--t-end``): the parameter it starts with, and every name with an underscore."""
+    sub = next(
+        a.choices[command] for a in parser._actions if isinstance(a, argparse._SubParsersAction)
+    )
+    for action in sub._actions:
+        flags = [o for o in action.option_strings if o.startswith("--")]
+        if not flags or action.dest in ("help", "json", "quiet"):
+            continue
+        dest, flag = action.dest, flags[0]
+        if message.startswith(f"{dest} "):
+            message = flag + message[len(dest) :]
+        if "_" in dest:
+            message = re.sub(rf"(?<![-\w]){re.escape(dest)}\b", flag, message)
+    return message
