@@ -47,6 +47,10 @@ def cases(devices=None) -> dict:
         "euler",
         simulate(0.005, 0.5, 0.1, 1.0, 0.5, paths=256, scheme="euler", estimator="plain", **kw),
     )
+    keep(
+        "strang_gaussian",
+        simulate(0.005, 0.5, 0.1, 1.0, 0.5, paths=300, noise="gaussian", estimator="plain", **kw),
+    )
     out["forced/rms_theta"] = forced_response(
         0.05, 0.5, 0.1, 1.0, 0.5, 0.01, paths=700, t_end=20.0, progress=False, devices=devices
     ).rms_theta
