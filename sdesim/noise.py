@@ -9,8 +9,9 @@ Every random number of a path derives from its *global* index::
 
 so a path's realisation does not depend on how paths are grouped into chunks, on the number
 of devices, or on how many parameter points share the program (all points see the same paths:
-common random numbers, which also make a chart smooth). Increments are drawn a few steps at a
-time inside the time loop, so no ``(paths x steps)`` array is ever formed.
+common random numbers, which also make a chart smooth). Increments are drawn one save interval
+(at most 256 steps) at a time inside the time loop, so no ``(paths x steps)`` array is ever
+formed.
 
 Two laws for an increment ``dW ~ (0, tau)`` (docs/schemes.md says which to use when):
 
@@ -26,7 +27,7 @@ Two laws for an increment ``dW ~ (0, tau)`` (docs/schemes.md says which to use w
     about ten times cheaper than a normal.
 
 The raw bits come from :func:`threefry2x32`, jax's own Threefry-2x32-20 cipher (Salmon et al.
-2011) written with ``jax.numpy`` integer operations, so that XLA fuses it into the time loop
+2011) written with ``jax.numpy`` integer operations, so that XLA vectorises it over the paths
 (the packaged primitive is an opaque call on the CPU, 4x slower there); a test checks it against
 ``jax.extend.random.threefry_2x32`` bit for bit.
 
@@ -105,6 +106,11 @@ def standard_normals(
 
 def _scales(h: float, fractions: tuple[float, ...], dtype: Any) -> Array:
     return jnp.asarray([math.sqrt(f * h) for f in fractions], dtype=dtype)
+
+
+def three_point_spread(tau: float) -> float:
+    """``a sqrt(tau)``: the non-zero magnitude of a three-point increment over ``tau``."""
+    return THREE_POINT_A * math.sqrt(tau)
 
 
 def increments(
@@ -285,8 +291,8 @@ class ThreePointNoise(Noise):
         return fields[: n_steps * dim].reshape((n_steps, dim) + idx.shape)
 
     def decode(self, raw, h, fractions, dtype):
-        scale = [THREE_POINT_A * math.sqrt(f * h) for f in fractions]
-        return [_sign_of(raw[d], dtype) * jnp.asarray(scale[d], dtype) for d in range(len(scale))]
+        spread = jnp.asarray([three_point_spread(f * h) for f in fractions], dtype=dtype)
+        return _sign_of(raw, dtype) * spread[:, None]
 
 
 _THREE_POINT_SALT = 0x3E3E

@@ -47,7 +47,7 @@ from jax import Array, lax
 
 from sdesim import model
 from sdesim.model import Params, damped_flow
-from sdesim.noise import THREE_POINT_A, Noise, get_noise
+from sdesim.noise import Noise, get_noise, three_point_spread
 
 __all__ = [
     "Params",
@@ -376,7 +376,7 @@ class StrangRotor(Scheme):
 
     def prepare(self, params: Params, h: float) -> RotorCoeffs:
         drift = jnp.asarray(params.Omega) * h
-        spread = jnp.asarray(THREE_POINT_A * math.sqrt(h), dtype=drift.dtype)
+        spread = jnp.asarray(three_point_spread(h), dtype=drift.dtype)
         jump_c, jump_s = _rotor_jump(jnp.asarray(params.gamma), spread)
         return RotorCoeffs(
             **_flow_and_kicks(params, h),

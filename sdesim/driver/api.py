@@ -17,7 +17,7 @@ import jax
 import numpy as np
 
 from analytic._validate import ParameterError, check_positive, check_real
-from sdesim.driver.config import EnsembleConfig, check_points, make_config
+from sdesim.driver.config import PARAM_NAMES, EnsembleConfig, check_points, make_config
 from sdesim.driver.loops import Meter, PlainSums, PopulationCurves, SquareSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.results import ForcedResponse, SimulationResult, forced, stable
@@ -231,7 +231,7 @@ def _result(point, cfg, r: _PointEstimate, sch, law: Noise | None, fr, *, runtim
         stable=stable(r.estimate.ci95),
         estimator=r.estimator,
         estimator_reason=r.reason,
-        params=dict(zip(("eta", "omega", "b", "Omega", "gamma"), map(float, point), strict=True)),
+        params=dict(zip(PARAM_NAMES, map(float, point), strict=True)),
         config=cfg,
         variant=sch.name,
         noise="none" if law is None else law.name,

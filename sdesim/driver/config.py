@@ -9,6 +9,7 @@ is refused before anything is compiled (:func:`check_feasible`).
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
@@ -100,9 +101,9 @@ class EnsembleConfig:
         """Steps per path."""
         return self.n_save * self.steps_per_save
 
-    @property
+    @functools.cached_property
     def times(self) -> np.ndarray:
-        """The save grid, shape ``(n_save + 1,)``."""
+        """The save grid, shape ``(n_save + 1,)`` (made once: every layer and result reads it)."""
         return np.arange(self.n_save + 1) * self.save_every
 
     @property

@@ -1,8 +1,8 @@
 """The chunk programs: one chunk of paths, for all the points of a batch, reduced on the fly.
 
 A program is ``jax.jit`` of a ``lax.scan`` over the save grid; each save interval runs the
-steps of a scheme (:mod:`sdesim.schemes`) on increments drawn a few steps at a time from the
-noise law (:mod:`sdesim.noise`) and then reduces the state to what the run keeps. The paths
+steps of a scheme (:mod:`sdesim.schemes`) on increments drawn from the noise law
+(:mod:`sdesim.noise`) one save interval (at most 256 steps) at a time, and then reduces the state to what the run keeps. The paths
 and the points are array axes (the step functions broadcast), so one program serves a whole
 batch. Three reductions, one per kind of run:
 
@@ -19,12 +19,13 @@ batch. Three reductions, one per kind of run:
     eq. (6) is affine, so no renormalisation: per block, ``sum th^2``.
 
 Sums over paths are pairwise elementwise adds in a fixed order
-(:func:`sdesim.estimators.tree_sum`), so a
-block's statistics do not depend on the chunk size or the number of points.
+(:func:`sdesim.estimators.tree_sum`), so a block's statistics do not depend on the chunk size
+or the number of points.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,10 +40,6 @@ from sdesim.noise import Noise
 from sdesim.schemes import Scheme
 
 __all__ = ["ProgramSpec", "PROGRAMS", "block_stats"]
-
-# Draws of at most this many steps run unrolled, longer ones as a rolled scan: unrolling a
-# save interval's 20 steps (or scan(unroll=k)) measured 1.2-1.6x slower on the CPU.
-_UNROLL = 4
 
 
 @dataclass(frozen=True)
@@ -89,7 +86,11 @@ def _initial(spec: ProgramSpec, params: Params, seed: jax.Array, indices: jax.Ar
 
 def _steps(spec: ProgramSpec, coeffs: Any, state: Any, raw: Any, n: int, gamma_of: Any) -> Any:
     """``n`` steps on the raw numbers ``raw`` of one draw (``(n, dim, chunk)``, or ``None``
-    when the scheme takes no noise), each step's increments decoded inside the loop body."""
+    when the scheme takes no noise), each step's increments decoded inside the loop body.
+
+    Always a rolled scan: unrolling the steps of a save interval (by hand or with
+    ``scan(unroll=k)``) measured 1.2-1.8x slower on the CPU.
+    """
     sch, dtype = spec.scheme, jnp.dtype(spec.dtype)
 
     def one(s, r):
@@ -97,10 +98,6 @@ def _steps(spec: ProgramSpec, coeffs: Any, state: Any, raw: Any, n: int, gamma_o
         dw = None if r is None else spec.noise.decode(r, spec.dt, sch.noise_fractions, dtype)
         return sch.step(s, c, dw, spec.dt)
 
-    if n <= _UNROLL:
-        for k in range(n):
-            state = one(state, None if raw is None else raw[k])
-        return state
     xs = jnp.zeros((n,), dtype) if raw is None else raw
     state, _ = lax.scan(lambda s, r: (one(s, None if raw is None else r), None), state, xs)
     return state
@@ -146,7 +143,7 @@ def split_octaves(q: jax.Array) -> tuple[jax.Array, jax.Array]:
     return k, jnp.ldexp(q, -2 * k)
 
 
-_LN2 = 0.6931471805599453
+_LN2 = math.log(2.0)
 
 
 def block_stats(octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int) -> jax.Array:
