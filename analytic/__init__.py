@@ -7,6 +7,7 @@
 * :func:`floquet_growth_rate` -- exact rate at gamma = 0;
 * :func:`hierarchy_growth_rate`, :func:`hierarchy_matrix` -- the moment hierarchy, eq. (21);
 * :func:`growth_rate` -- picks the right method;
+* :func:`moment_lyapunov_exponent` -- Lambda(p) for even p, the p-th moment hierarchy;
 * :func:`critical_b`, :func:`b_min`, :func:`stability_chart` -- Figs. 2-6.
 
 ``analytic`` never imports ``sdesim``.
@@ -25,6 +26,7 @@ from analytic.hierarchy import (
     spectral_abscissa,
 )
 from analytic.model import SectionModel
+from analytic.moments import moment_lyapunov_exponent, pth_moment_matrix
 from analytic.perturbation import (
     TransitionCurves,
     averaged_b_min,
@@ -58,6 +60,8 @@ __all__ = [
     "growth_rate",
     "hierarchy_growth_rate",
     "hierarchy_matrix",
+    "moment_lyapunov_exponent",
+    "pth_moment_matrix",
     "moment_matrices",
     "monodromy",
     "read_bridge",

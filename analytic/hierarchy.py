@@ -24,7 +24,9 @@ routines are about three times faster.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -273,25 +275,75 @@ class HierarchyResult:
     note: str
 
 
-def _top_mode(eta, omega, b, Omega, gamma, n) -> tuple[float, float, float, float]:
-    """(accepted rate, its edge weight, raw abscissa, raw top's edge weight) at truncation n.
+def accept_top(
+    vals: np.ndarray, vecs: np.ndarray, edge_of: Any
+) -> tuple[float, float, float, float]:
+    """(accepted rate, its edge weight, raw abscissa, raw top's edge weight) of a truncated
+    moment system with eigenpairs ``vals``, ``vecs``; ``edge_of(vec)`` is the share of an
+    eigenvector's norm at the truncation edge.
 
     Accepted: the largest *real* eigenvalue whose eigenvector is not at the truncation edge.
-    Real, because the exact second-moment flow preserves a cone (Krein-Rutman), so its growth
-    rate is a real eigenvalue; at gamma = 0 this also picks, among Hill's copies
-    lambda + i k Omega, the centred one, whose eigenvector is the least disturbed by truncation.
+    Real, because the exact moment flow preserves a cone (Krein-Rutman), so its growth rate is
+    a real eigenvalue; at gamma = 0 this also picks, among Hill's copies lambda + i k Omega,
+    the centred one, whose eigenvector is the least disturbed by truncation.
     """
-    M = hierarchy_matrix(eta, omega, b, Omega, gamma, n)
-    vals, vecs = np.linalg.eig(M)
     order = np.argsort(-vals.real)
-    raw, raw_edge = float(vals.real[order[0]]), float(_block_weights(vecs[:, order[0]], n)[n])
+    raw, raw_edge = float(vals.real[order[0]]), float(edge_of(vecs[:, order[0]]))
     for i in order:
         if abs(vals.imag[i]) > 1e-10 * (1.0 + abs(vals[i])):
             continue
-        edge = float(_block_weights(vecs[:, i], n)[n])
+        edge = float(edge_of(vecs[:, i]))
         if edge <= EDGE_WEIGHT_LIMIT:
             return float(vals.real[i]), edge, raw, raw_edge
     return raw, raw_edge, raw, raw_edge
+
+
+def _top_mode(eta, omega, b, Omega, gamma, n) -> tuple[float, float, float, float]:
+    """:func:`accept_top` of the eq. (21) hierarchy at truncation n."""
+    vals, vecs = np.linalg.eig(hierarchy_matrix(eta, omega, b, Omega, gamma, n))
+    return accept_top(vals, vecs, lambda v: _block_weights(v, n)[n])
+
+
+def converge(
+    top_mode: Callable[[int], tuple[float, float, float, float]],
+    n: int,
+    *,
+    adaptive: bool,
+    max_truncation: int,
+) -> HierarchyResult:
+    """The convergence check of a truncated moment hierarchy: ``top_mode(n)`` (see
+    :func:`accept_top`) against a larger truncation ``max(2n, n + 10)``; with ``adaptive``, n
+    is doubled until the two agree to ``CONVERGENCE_ATOL + CONVERGENCE_RTOL |Lambda|`` (up to
+    ``max_truncation``)."""
+    while True:
+        m = min(max(2 * n, n + 10), MAX_TRUNCATION)
+        rate, edge, raw, raw_edge = top_mode(n)
+        rate_m, _, _, _ = top_mode(m)
+        diff = abs(rate - rate_m)
+        ok = diff <= CONVERGENCE_ATOL + CONVERGENCE_RTOL * abs(rate) and edge <= EDGE_WEIGHT_LIMIT
+        if ok or not adaptive or 2 * n > max_truncation:
+            break
+        n = min(2 * n, max_truncation)
+    spurious = raw > rate + CONVERGENCE_ATOL
+    notes = []
+    if spurious:
+        notes.append(
+            f"set aside a truncation mode at {raw:+.6g} (eigenvector {raw_edge:.1%} at |k| = n)"
+        )
+    notes.append(f"n = {n} vs n = {m}: difference {diff:.2g}")
+    notes.append("converged" if ok else "NOT converged: treat the verdict with caution")
+    return HierarchyResult(
+        growth_rate=rate,
+        stable=rate < 0.0,
+        truncation=n,
+        check_truncation=m,
+        difference=diff,
+        converged=bool(ok),
+        edge_weight=edge,
+        spurious=bool(spurious),
+        raw_growth_rate=raw,
+        note="; ".join(notes),
+    )
 
 
 @single_blas_thread
@@ -348,32 +400,9 @@ def hierarchy_growth_rate(
     n = check_int("truncation", truncation, lo=1, hi=MAX_TRUNCATION)
     max_truncation = check_int("max_truncation", max_truncation, lo=n, hi=MAX_TRUNCATION)
 
-    while True:
-        m = min(max(2 * n, n + 10), MAX_TRUNCATION)
-        rate, edge, raw, raw_edge = _top_mode(eta, omega, b, Omega, gamma, n)
-        rate_m, edge_m, _, _ = _top_mode(eta, omega, b, Omega, gamma, m)
-        diff = abs(rate - rate_m)
-        ok = diff <= CONVERGENCE_ATOL + CONVERGENCE_RTOL * abs(rate) and edge <= EDGE_WEIGHT_LIMIT
-        if ok or not adaptive or 2 * n > max_truncation:
-            break
-        n = min(2 * n, max_truncation)
-    spurious = raw > rate + CONVERGENCE_ATOL
-    notes = []
-    if spurious:
-        notes.append(
-            f"set aside a truncation mode at {raw:+.6g} (eigenvector {raw_edge:.1%} at |k| = n)"
-        )
-    notes.append(f"n = {n} vs n = {m}: difference {diff:.2g}")
-    notes.append("converged" if ok else "NOT converged: treat the verdict with caution")
-    return HierarchyResult(
-        growth_rate=rate,
-        stable=rate < 0.0,
-        truncation=n,
-        check_truncation=m,
-        difference=diff,
-        converged=bool(ok),
-        edge_weight=edge,
-        spurious=bool(spurious),
-        raw_growth_rate=raw,
-        note="; ".join(notes),
+    return converge(
+        lambda k: _top_mode(eta, omega, b, Omega, gamma, k),
+        n,
+        adaptive=adaptive,
+        max_truncation=max_truncation,
     )

@@ -11,24 +11,28 @@ imported here, it loads matplotlib).  The command line is :mod:`sdesim.cli`.
 """
 
 from sdesim.discrete import scheme_growth_rate, step_matrix
+from sdesim.driver.spectrum import SpectrumResult, moment_spectrum
 from sdesim.driver import (
     MAX_PHASE_STEP,
     EnsembleConfig,
     ForcedResponse,
     SimulationOverflowError,
     SimulationResult,
+    StoppingRule,
     forced_response,
     simulate,
     simulate_batch,
 )
 from sdesim.estimators import (
     GrowthRateEstimate,
+    PopulationLayout,
     TailDiagnostics,
     cloning_estimate,
     harmonics,
     least_squares_slope,
     needs_robust,
     plain_estimate,
+    population_layout,
     tail_diagnostics,
 )
 from sdesim.model import lateral_displacement_mm, q_form, synchronised_gamma
@@ -75,6 +79,9 @@ __all__ = [
     "Scheme",
     "SimulationOverflowError",
     "SimulationResult",
+    "StoppingRule",
+    "PopulationLayout",
+    "population_layout",
     "StrangSplit",
     "TailDiagnostics",
     "cloning_estimate",
@@ -88,6 +95,8 @@ __all__ = [
     "scheme_growth_rate",
     "simulate",
     "simulate_batch",
+    "moment_spectrum",
+    "SpectrumResult",
     "step_matrix",
     "tail_diagnostics",
 ]

@@ -233,6 +233,33 @@ def _run_summary(r: Any) -> dict[str, Any]:
     return out
 
 
+def _stop_text(r: Any) -> str:
+    """Why a sequential run stopped, in words."""
+    why = r.stopped_because
+    text = {
+        "target_halfwidth": f"half-width {r.half_width:.3g} reached the target",
+        "decided": "the sign is settled",
+        "systematic": (
+            f"the interval's systematic part {r.estimate.systematic:.3g} alone is wider than "
+            "the target: more paths cannot help (refine dt or lengthen t_end)"
+        ),
+        "max_paths": f"the budget of {r.paths} paths ran out at half-width {r.half_width:.3g}",
+        "max_seconds": f"the time budget ran out at {r.paths} paths, half-width {r.half_width:.3g}",
+    }[why]
+    d = r.decision
+    if d is not None:
+        lo, hi = d["interval"]
+        text += f"; verdict {d['verdict']} ({d['level']:.2%} interval [{lo:+.3g}, {hi:+.3g}])"
+        if d["verdict"] == "undecided":
+            need = d["paths_needed"]
+            text += "; undecided within the budget" + (
+                f": about {need:.3g} paths would decide it if the rate stays (extrapolated)"
+                if need is not None
+                else ": no number of paths would (the rate is within its systematic part)"
+            )
+    return text
+
+
 def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
     from analytic import growth_rate
     from sdesim import simulate
@@ -255,6 +282,10 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
         eps3=a.eps3 if a.forced else None,
         dtype=a.dtype,
         progress=not (a.quiet or a.json),
+        target_halfwidth=a.target_halfwidth,
+        decide=a.decide,
+        max_paths=a.max_paths,
+        max_seconds=a.max_seconds,
     )
     out = _run_summary(r)
     ref = growth_rate(a.eta, a.omega, a.b, a.Omega, a.gamma)
@@ -284,6 +315,8 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
             f"{r.path_steps_per_s:.3g} path-steps/s"
         )
         print(f"  analytic ({ref.method}): {ref.growth_rate:+.6g}")
+        if r.stopped_because != "paths":
+            print(f"  sequential: stopped after {r.looks} look(s): {_stop_text(r)}")
         if r.forced is not None:
             print(
                 f"  forced eq. (6), eps3 = {r.forced.eps3:g}: RMS theta at t = {r.t_end:g} is "
@@ -307,6 +340,10 @@ def _cmd_validate(a: argparse.Namespace) -> dict[str, Any]:
         seed=a.seed,
         progress=not quiet,
         say=None if quiet else (lambda m: print(m, file=sys.stderr)),
+        target_halfwidth=a.target_halfwidth,
+        max_paths=a.max_paths,
+        max_seconds=a.max_seconds,
+        adaptive=not a.fixed,
     )
     out: dict[str, Any] = {
         "points": [c.as_dict() for c in checks],
@@ -319,6 +356,8 @@ def _cmd_validate(a: argparse.Namespace) -> dict[str, Any]:
         "verdicts": {
             v: sum(c.verdict == v for c in checks) for v in ("agree", "undecided", "disagree")
         },
+        "adaptive": not a.fixed,
+        "paths_used": [c.paths for c in checks],
     }
     if a.plot:
         out["plot"] = str(plot_validation(checks, a.plot))
@@ -404,6 +443,65 @@ def _cmd_reproduce(a: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+def _cmd_spectrum(a: argparse.Namespace) -> dict[str, Any]:
+    from sdesim.driver.spectrum import DEFAULT_P, moment_spectrum
+    from sdesim.plots import plot_spectrum
+
+    r = moment_spectrum(
+        a.eta,
+        a.omega,
+        a.b,
+        a.Omega,
+        a.gamma,
+        p=DEFAULT_P if a.p is None else a.p,
+        paths=a.paths,
+        t_end=a.t_end,
+        dt=a.dt,
+        seed=a.seed,
+        estimator=a.estimator,
+        progress=not (a.quiet or a.json),
+    )
+    out: dict[str, Any] = {
+        **r.params,
+        "p": list(r.p),
+        "Lambda": list(r.Lambda),
+        "Lambda_mc": list(r.Lambda_mc),
+        "Lambda_mc_ci95": [list(c) for c in r.Lambda_mc_ci95],
+        "lyapunov": r.lyapunov,
+        "lyapunov_ci95": list(r.lyapunov_ci95),
+        "method": [
+            {"analytic": m, "monte_carlo": e, "reason": why}
+            for m, e, why in zip(r.analytic_method, r.estimators, r.reasons, strict=True)
+        ],
+        "paths": r.paths,
+        "t_end": r.t_end,
+        "dt": r.dt,
+        "seed": r.seed,
+        "runtime_s": r.runtime_s,
+    }
+    if a.plot:
+        out["plot"] = str(plot_spectrum(r, a.plot))
+    if not a.json:
+        print(f"{'p':>6} | {'Lambda MC':>10} {'95% interval':>23} {'est':>6} | {'analytic':>10}")
+        for q, m, ci, e, an, meth in zip(
+            r.p,
+            r.Lambda_mc,
+            r.Lambda_mc_ci95,
+            r.estimators,
+            r.Lambda,
+            r.analytic_method,
+            strict=True,
+        ):
+            an_txt = "" if an is None else f"{an:+10.6f} ({meth})"
+            print(f"{q:6g} | {m:+10.6f} [{ci[0]:+10.6f}, {ci[1]:+10.6f}] {e:>6} | {an_txt}")
+        lo, hi = r.lyapunov_ci95
+        print(
+            f"almost-sure exponent lambda = Lambda'(0): {r.lyapunov:+.6f} [{lo:+.6f}, {hi:+.6f}] "
+            f"({r.paths} paths, T = {r.t_end:g}, {r.runtime_s:.3g} s)"
+        )
+    return out
+
+
 COMMANDS: dict[str, Callable[[argparse.Namespace], dict[str, Any]]] = {
     "rate": _cmd_rate,
     "bmin": _cmd_bmin,
@@ -413,6 +511,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], dict[str, Any]]] = {
     "simulate": _cmd_simulate,
     "validate": _cmd_validate,
     "show": _cmd_show,
+    "spectrum": _cmd_spectrum,
 }
 
 

@@ -96,6 +96,33 @@ def _add_mc(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed >= 0 (0)")
 
 
+def _add_sequential(p: argparse.ArgumentParser, *, decide: bool = True, budget: str = "") -> None:
+    p.add_argument(
+        "--target-halfwidth",
+        type=_float("target-halfwidth"),
+        default=None,
+        help="add paths (doubling) until the 95%% half-width is at most this [1/time]",
+    )
+    if decide:
+        p.add_argument(
+            "--decide",
+            action="store_true",
+            help="add paths until the sign of the rate is settled at 95%% over all looks",
+        )
+    p.add_argument(
+        "--max-paths",
+        type=int,
+        default=None,
+        help=f"most paths a point may use ({budget or '64 x --paths'})",
+    )
+    p.add_argument(
+        "--max-seconds",
+        type=_float("max-seconds"),
+        default=None,
+        help=f"wall-clock budget of the sequential run [s] ({'240' if budget else 'none'})",
+    )
+
+
 def _add_common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print exactly one JSON object on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -163,6 +190,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_physics(p)
     _add_mc(p)
     p.add_argument("--estimator", choices=("auto", "plain", "robust"), default="auto")
+    _add_sequential(p)
     p.add_argument("--forced", action="store_true", help="also integrate the forced eq. (6)")
     p.add_argument(
         "--eps3",
@@ -180,7 +208,35 @@ def build_parser() -> argparse.ArgumentParser:
         "--points", type=Path, default=None, help="CSV with columns eta,omega,b,Omega,gamma"
     )
     _add_mc(p)
+    _add_sequential(p, decide=False, budget="32 x --paths")
+    p.add_argument(
+        "--fixed",
+        action="store_true",
+        help="run exactly --paths a point (no looks); default: run each point until its "
+        "interval is at most half the analytic rate's size, within the budget",
+    )
     p.add_argument("--plot", type=Path, default=None)
+    _add_common(p)
+
+    p = sub.add_parser(
+        "spectrum",
+        help="moment Lyapunov exponents Lambda(p) and the almost-sure exponent (MC and analytic)",
+    )
+    _add_physics(p)
+    p.add_argument(
+        "--p",
+        nargs="+",
+        type=_float("p"),
+        default=None,
+        metavar="P",
+        help="moment orders, real, |p| <= 12 (-1 -0.5 0.5 1 2 4 6)",
+    )
+    p.add_argument("--paths", type=int, default=4096, help="sample paths >= 2 (4096)")
+    p.add_argument("--t-end", type=_float("t-end"), default=1000.0, help="end time > 0 (1000)")
+    p.add_argument("--dt", type=_float("dt"), default=0.05, help="time step (0.05)")
+    p.add_argument("--seed", type=int, default=0, help="random seed >= 0 (0)")
+    p.add_argument("--estimator", choices=("auto", "plain", "robust"), default="auto")
+    p.add_argument("--plot", type=Path, default=None, help="Lambda(p) against p (png, pdf)")
     _add_common(p)
 
     p = sub.add_parser("show", help="read a saved run (simulate --out) back, print and re-plot it")

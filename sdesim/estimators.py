@@ -28,13 +28,29 @@ the second half of ``[0, t_end]``, where the transient from the initial state ha
 
 ``robust`` (:func:`cloning_estimate`)
     Population dynamics (cloning / Feynman-Kac resampling; W.-C. Xie's moment-Lyapunov
-    algorithms are of this family): independent replica populations of ``M`` paths; after each
-    interval every path is weighted by ``w_i = Q_i(t + s) / Q_i(t)``, the population accumulates
-    ``log mean(w)``, and paths are resampled in proportion to ``w`` (systematic resampling) and
-    renormalised. ``prod mean(w)`` is an unbiased estimate of ``E[Q(t)] / Q(0)`` whose variance
-    grows only linearly in ``t``, so the tail is followed by cloning instead of by luck. The rate
-    of each replica is a slope; the interval is ``mean +- t_{0.975, R-1} sd / sqrt(R)`` over
-    ``R`` replicas. Its bias is of order ``1/M``.
+    algorithms are of this family): a population of ``M`` paths is run; after each save
+    interval every path is weighted by ``w_i = Q_i(t + s) / Q_i(t)``, the population
+    accumulates ``log mean(w)``, and paths are resampled in proportion to ``w`` (systematic
+    resampling) and renormalised. ``prod mean(w)`` is an unbiased estimate of
+    ``E[Q(t)] / Q(0)`` whose variance grows only linearly in ``t``, so the tail is followed by
+    cloning instead of by luck.
+
+    Its *logarithm* is not unbiased: the slope of one population's ``log prod mean(w)`` is
+    biased low by ``c / M + O(1/M^2)`` (Jensen's inequality on a variance that falls like
+    ``1/M``; the finite-population scaling of Nemoto, Guevara Hidalgo & Lecomte, Phys. Rev. E
+    95, 012102 (2017)). Measured here at heavy-tailed points, ``c`` is 0.03-0.1, i.e. 1.5-2 %
+    of the rate at ``M = 256``, more than the interval's half-width. The estimator therefore
+    runs *groups*, each one population of ``M = r m`` paths and one of ``m`` (``r =``
+    :data:`POPULATION_RATIO`), and takes per group the Richardson extrapolation in ``1/M``,
+    ``(r Lambda_M - Lambda_m) / (r - 1)``, which removes the ``1/M`` term. The groups are
+    independent, so the interval is ``mean +- t_{0.975, K-1} sd / sqrt(K)`` over ``K``
+    groups. The variance of one population's slope is close to ``s^2 / M`` (the same per path
+    whatever ``M``), so at a fixed number of paths the bias falls as the groups get fewer
+    and larger while the variance does not change: :func:`population_layout` uses the fewest
+    groups that still give a t interval (8), and puts ``r / (r + 1)`` of the paths into the
+    large populations, the split that minimises the extrapolation's variance
+    (``(r^2 / f + 1 / (1 - f)) s^2 / ((r - 1)^2 P)`` at ``f = r / (r + 1)``: 2.8 ``s^2 / P``
+    for ``r = 4``, against ``s^2 / P`` for the uncorrected, biased mean).
 """
 
 from __future__ import annotations
@@ -61,12 +77,23 @@ __all__ = [
     "plain_estimate",
     "cloning_estimate",
     "tail_diagnostics",
+    "lyapunov_estimate",
     "needs_robust",
     "tree_sum",
     "cloning_step",
+    "population_layout",
+    "PopulationLayout",
+    "POPULATION_RATIO",
+    "ROBUST_GROUPS",
     "ESS_MIN",
     "MAX_SHARE",
 ]
+
+#: Size ratio of the two populations of a cloning group (see the module's docstring).
+POPULATION_RATIO = 4
+#: Groups of the cloning estimator when ``replicas`` is not given: the fewest for which the t
+#: interval is usable (``t_{0.975, 7} = 2.36``); fewer, larger groups have less bias.
+ROBUST_GROUPS = 8
 
 #: ``auto`` switches to the cloning estimator when the effective sample size of the final
 #: weights ``exp(log Q_i - max)`` falls below this many paths ...
@@ -88,9 +115,12 @@ class GrowthRateEstimate:
     groups : number of batches or replicas that enter the interval.
     window : the fitting window ``(t0, t1)``.
     systematic : drift of the slope between the window's two halves, added to the interval's
-        half-width when it is significant (more than 3 of its own standard errors): the curve is
+        half-width when it is significant (at the 3-sigma level, :data:`DRIFT_LEVEL`): the curve is
         not yet a straight line there (a transient that has not died out), which resampling the
         paths cannot reveal.  0 when no significant drift was found.
+    population_bias : ``robust`` only: the measured finite-population bias of the large
+        populations' mean slope (``Lambda_M`` minus the extrapolated rate), which the
+        extrapolation removed; ``None`` otherwise.
     """
 
     rate: float
@@ -100,6 +130,7 @@ class GrowthRateEstimate:
     groups: int
     window: tuple[float, float]
     systematic: float = 0.0
+    population_bias: float | None = None
 
     @property
     def half_width(self) -> float:
@@ -223,11 +254,18 @@ def _halves(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return first, second
 
 
+#: Two-sided level at which the window's drift counts as real (that of 3 sigma for a normal).
+DRIFT_LEVEL = 2 * stats.norm.sf(3.0)
+
+
 def _interval(
-    rate: float, se: float, q: float, drift: float, drift_se: float
+    rate: float, se: float, q: float, drift: float, drift_se: float, dof: int
 ) -> tuple[tuple[float, float], float]:
-    """95% interval: statistical part plus the drift when the drift is significant."""
-    sys = abs(drift) if abs(drift) > 3.0 * drift_se else 0.0
+    """95% interval: statistical part plus the drift when the drift is significant (at the
+    3-sigma level of a t variable with the estimate's ``dof``, so that few groups do not turn
+    noise into a systematic term)."""
+    q_drift = stats.t.ppf(1.0 - DRIFT_LEVEL / 2, dof)
+    sys = abs(drift) if abs(drift) > q_drift * drift_se else 0.0
     half = q * se + sys
     return (float(rate - half), float(rate + half)), float(sys)
 
@@ -285,9 +323,47 @@ def plain_estimate(
         loo[g] = fit(_lse(ls[others[g]], axis=0) - math.log(n.sum() - n[g]))
     se, drift_se = np.sqrt((nb - 1) / nb * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
     q = stats.t.ppf(0.975, nb - 1)
-    ci, sys = _interval(rate, float(se), q, drift, float(drift_se))
+    ci, sys = _interval(rate, float(se), q, drift, float(drift_se), nb - 1)
     t = np.asarray(times)[mask]
     return GrowthRateEstimate(rate, ci, float(se), "plain", nb, (float(t[0]), float(t[-1])), sys)
+
+
+@dataclass(frozen=True)
+class PopulationLayout:
+    """How the cloning estimator spends its paths: ``groups`` groups, each one population of
+    ``large`` paths and one of ``small = large / ratio``."""
+
+    groups: int
+    small: int
+    ratio: int = POPULATION_RATIO
+
+    @property
+    def large(self) -> int:
+        return self.ratio * self.small
+
+    @property
+    def paths(self) -> int:
+        """Paths the layout uses (at most the paths asked for)."""
+        return self.groups * (self.ratio + 1) * self.small
+
+
+def population_layout(paths: int, replicas: int | None = None) -> PopulationLayout:
+    """The groups of the cloning estimator for ``paths`` paths (see the module docstring).
+
+    ``replicas`` fixes the number of groups; ``None`` takes :data:`ROBUST_GROUPS`, fewer when
+    the paths are too few (down to 2). Each small population needs at least 2 paths.
+    """
+    per = POPULATION_RATIO + 1
+    if replicas is None:
+        replicas = max(2, min(ROBUST_GROUPS, paths // (2 * per)))
+    small = paths // (replicas * per)
+    if replicas < 2 or small < 2:
+        raise ParameterError(
+            f"paths = {paths} is too few for replicas = {replicas}: the cloning estimator needs "
+            f"paths >= {2 * per} * replicas = {2 * per * replicas} (replicas >= 2 groups of a "
+            f"population of {POPULATION_RATIO} m paths and one of m >= 2)"
+        )
+    return PopulationLayout(groups=replicas, small=small)
 
 
 def cloning_estimate(
@@ -295,15 +371,27 @@ def cloning_estimate(
     replica_log_mean: np.ndarray,
     window: tuple[float, float] | None = None,
     frequencies: tuple[float, ...] = (),
+    *,
+    small: np.ndarray | None = None,
+    ratio: int = POPULATION_RATIO,
 ) -> GrowthRateEstimate:
-    """Mean slope over replica populations of ``log E[Q](t)`` estimated by cloning.
+    """Growth rate from cloning populations, extrapolated in ``1/M`` when ``small`` is given.
 
     Parameters
     ----------
     times : shape ``(T,)``.
-    replica_log_mean : shape ``(R, T)``, each replica's ``log E[Q](t)`` estimate (the running
-        sum of its ``log mean(w)``).
+    replica_log_mean : shape ``(K, T)``, each (large) population's ``log E[Q](t)`` estimate
+        (the running sum of its ``log mean(w)``).
     window : fitting window; default the second half of ``[0, times[-1]]``.
+    frequencies : nuisance harmonics for the fit (see :func:`least_squares_slope`).
+    small : shape ``(K, T)``, the same from the group's population ``ratio`` times smaller;
+        then each group's rate is ``(ratio s_large - s_small) / (ratio - 1)``. Without it, the
+        rate is the mean slope (biased by ``O(1/M)``).
+
+    Returns
+    -------
+    GrowthRateEstimate with ``method = 'robust'``, a t interval over the ``K`` groups, and the
+    removed bias in ``population_bias``.
     """
     curves = np.asarray(replica_log_mean, dtype=float)
     r = curves.shape[0]
@@ -313,16 +401,78 @@ def cloning_estimate(
     first, second = _halves(mask)
     if frequencies:
         frequencies = dominant_frequencies(times, curves.mean(axis=0), mask, frequencies)
-    slopes = least_squares_slope(times, curves, mask, frequencies)
-    drifts = least_squares_slope(times, curves, first, frequencies) - least_squares_slope(
-        times, curves, second, frequencies
-    )
+
+    def slopes_of(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        s = least_squares_slope(times, c, mask, frequencies)
+        d = least_squares_slope(times, c, first, frequencies) - least_squares_slope(
+            times, c, second, frequencies
+        )
+        return s, d
+
+    slopes, drifts = slopes_of(curves)
+    bias = None
+    if small is not None:
+        s_small, d_small = slopes_of(np.asarray(small, dtype=float))
+        large_mean = float(slopes.mean())
+        slopes = (ratio * slopes - s_small) / (ratio - 1)
+        drifts = (ratio * drifts - d_small) / (ratio - 1)
+        bias = large_mean - float(slopes.mean())
     rate = float(slopes.mean())
     se = float(slopes.std(ddof=1) / math.sqrt(r))
     q = stats.t.ppf(0.975, r - 1)
-    ci, sys = _interval(rate, se, q, float(drifts.mean()), float(drifts.std(ddof=1) / math.sqrt(r)))
+    ci, sys = _interval(
+        rate, se, q, float(drifts.mean()), float(drifts.std(ddof=1) / math.sqrt(r)), r - 1
+    )
     t = np.asarray(times)[mask]
-    return GrowthRateEstimate(rate, ci, se, "robust", r, (float(t[0]), float(t[-1])), sys)
+    return GrowthRateEstimate(
+        rate, ci, se, "robust", r, (float(t[0]), float(t[-1])), sys, population_bias=bias
+    )
+
+
+def lyapunov_estimate(
+    times: np.ndarray,
+    batch_sum_log_q: np.ndarray,
+    batch_counts: np.ndarray,
+    window: tuple[float, float] | None = None,
+) -> GrowthRateEstimate:
+    """The almost-sure (top Lyapunov) exponent ``lambda = lim (1/2t) E[log Q(t)]``: half the
+    least-squares slope of the path average of ``log Q``, with a delete-one-batch jackknife
+    interval (the statistic is linear in the batch sums, so this is the usual t interval).
+
+    Parameters
+    ----------
+    times : shape ``(T,)``.
+    batch_sum_log_q : shape ``(B, T)``, ``sum_{i in batch} log Q_i(t)``.
+    batch_counts : shape ``(B,)``, paths per batch (empty batches are ignored).
+    """
+    keep = np.asarray(batch_counts) > 0
+    sums = np.asarray(batch_sum_log_q, dtype=float)[keep]
+    n = np.asarray(batch_counts, dtype=float)[keep]
+    nb = sums.shape[0]
+    if nb < 2:
+        raise ParameterError(f"paths = {int(n.sum())} give {nb} batch: the jackknife needs >= 2")
+    mask = window_mask(times, window)
+    first, second = _halves(mask)
+
+    def fit(curve: np.ndarray) -> np.ndarray:
+        return 0.5 * np.array(
+            [
+                least_squares_slope(times, curve, mask),
+                least_squares_slope(times, curve, first)
+                - least_squares_slope(times, curve, second),
+            ]
+        )
+
+    total, count = sums.sum(axis=0), n.sum()
+    rate, drift = fit(total / count)
+    loo = np.array([fit((total - sums[g]) / (count - n[g])) for g in range(nb)])
+    se, drift_se = np.sqrt((nb - 1) / nb * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
+    q = stats.t.ppf(0.975, nb - 1)
+    ci, sys = _interval(float(rate), float(se), q, float(drift), float(drift_se), nb - 1)
+    t = np.asarray(times)[mask]
+    return GrowthRateEstimate(
+        float(rate), ci, float(se), "lyapunov", nb, (float(t[0]), float(t[-1])), sys
+    )
 
 
 def tail_diagnostics(

@@ -81,7 +81,8 @@ def path_key(seed: Array | int, index: Array | int) -> Array:
 
 
 def population_key(seed: Array | int, population: Array | int) -> Array:
-    """Key of the resampling stream of replica population ``population`` (global index)."""
+    """Key of the resampling stream of a replica population, named by ``population``: the
+    global index of its first path."""
     root = jax.random.key_data(jax.random.key(seed))
     return jax.random.wrap_key_data(jnp.stack(_side_key(root, _POPULATION_SALT, population)))
 

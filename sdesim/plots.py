@@ -123,3 +123,43 @@ def plot_bridge(assessment: Any, danger: Any, forced: Any = None, path: Any = No
         save_figure(fig, path, dpi=150)
         plt.close(fig)
     return fig
+
+
+def plot_spectrum(r: Any, path: Any) -> Any:
+    """Lambda(p) against p: the Monte Carlo with its 95% intervals, the analytic values, and
+    the almost-sure exponent as the tangent at p = 0 (:mod:`sdesim.driver.spectrum`)."""
+    from sdesim._io import save_figure
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    p = np.asarray(r.p)
+    mc = np.asarray(r.Lambda_mc)
+    lo = mc - np.asarray([c[0] for c in r.Lambda_mc_ci95])
+    hi = np.asarray([c[1] for c in r.Lambda_mc_ci95]) - mc
+    ax.errorbar(p, mc, yerr=[lo, hi], fmt="o", ms=4, capsize=2, label="Monte Carlo (95%)")
+    have = [(q, v) for q, v in zip(r.p, r.Lambda, strict=True) if v is not None]
+    if have:
+        qa, va = zip(*have, strict=True)
+        ax.plot(qa, va, "kx", ms=8, mew=1.5, label="analytic (moment hierarchy / Floquet)")
+    span = np.linspace(min(p.min(), -0.5), max(p.max(), 0.5), 50)
+    ax.plot(
+        span,
+        r.lyapunov * span,
+        "g--",
+        lw=0.9,
+        label=rf"tangent at 0: $\lambda$ = {r.lyapunov:+.4g} (a.s. exponent)",
+    )
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.axvline(0.0, color="0.6", lw=0.6)
+    pr = r.params
+    ax.set_title(
+        rf"$\Lambda(p)$ at $\eta$ = {pr['eta']:g}, $\omega$ = {pr['omega']:g}, b = {pr['b']:g}, "
+        rf"$\Omega$ = {pr['Omega']:g}, $\gamma$ = {pr['gamma']:g}",
+        fontsize=9,
+    )
+    ax.set_xlabel("moment order p")
+    ax.set_ylabel(r"$\Lambda(p)$ = growth rate of E|x|$^p$ [1/s]")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    out = save_figure(fig, path, dpi=150)
+    plt.close(fig)
+    return out

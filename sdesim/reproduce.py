@@ -216,77 +216,145 @@ def figure6(rep: Reproduction, results: dict[tuple, Any]) -> None:
 
 
 MC_GAMMAS = (0.2, 1.0)
-MC_OMEGAS = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0)
-MC_BS = (0.1, 0.3, 0.5, 0.7, 0.9)
+#: Monte Carlo points on each line across the principal tongue, and analytic points along it.
+MC_LINE_POINTS = 15
+LINE_ANALYTIC_POINTS = 81
+#: |z| beyond which a Monte Carlo point contradicts the hierarchy (z in units of its interval).
+Z_LIMIT = 3.0
 
 
-def figure4_monte_carlo(
-    rep: Reproduction, *, paths: int = 1024, t_end: float = 500.0, progress: bool = False
-) -> None:
-    """Fig. 4 (gamma = 0.2 and 1.0) with Monte Carlo verdicts overlaid on a grid of points.
+def crossing_line(chart: Any) -> tuple[float, float, float | None]:
+    """A line ``b = const`` across the principal tongue (near omega = Omega / 2) of a chart:
+    ``(b, omega_lower, omega_upper)``, the omegas where it meets the transition curve
+    (``omega_upper`` is ``None`` where the tongue stays open to the window's edge, as at
+    large gamma).
 
-    Marker: the Monte Carlo verdict from its 95% interval (unstable, stable, undecided); a black
-    square marks a point where it contradicts the shaded (hierarchy) verdict.
+    The line sits 0.15 above the tongue's lowest point (at most 0.9), so it crosses the
+    tongue's boundaries with room on either side.
     """
+    c, Omega = chart.curve, chart.Omega
+    w, bc = np.asarray(c.omega), np.asarray(c.b_crit, dtype=float)
+    near = (w > 0.25 * Omega) & (w < 0.75 * Omega) & np.isfinite(bc)
+    k = int(np.flatnonzero(near)[np.argmin(bc[near])])
+    b = float(min(bc[k] + 0.15, 0.9))
+    below = np.isfinite(bc) & (bc < b)
+    lo = k
+    while lo > 0 and below[lo - 1]:
+        lo -= 1
+    hi = k
+    while hi < len(w) - 1 and below[hi + 1]:
+        hi += 1
+
+    def cross(i: int, j: int) -> float:  # linear interpolation of b_crit = b between i and j
+        if not (np.isfinite(bc[i]) and np.isfinite(bc[j])) or bc[i] == bc[j]:
+            return float(w[i])
+        return float(w[i] + (b - bc[i]) * (w[j] - w[i]) / (bc[j] - bc[i]))
+
+    upper = None if hi == len(w) - 1 else cross(hi, hi + 1)
+    return b, cross(max(lo - 1, 0), lo), upper
+
+
+def line_omegas(chart: Any, w_lo: float, w_hi: float | None) -> np.ndarray:
+    """The Monte Carlo points on a crossing line: both crossings with room either side, or the
+    one crossing and the open tongue beyond it."""
+    if w_hi is None:
+        lo, hi = w_lo - 0.15 * chart.Omega, w_lo + 0.45 * chart.Omega
+    else:
+        span = w_hi - w_lo
+        lo, hi = w_lo - 0.6 * span, w_hi + 0.6 * span
+    return np.linspace(max(lo, 0.02), min(hi, OMEGA_RANGE[1]), MC_LINE_POINTS)
+
+
+def figure_monte_carlo(
+    number: int,
+    rep: Reproduction,
+    *,
+    paths: int = 1024,
+    t_end: float = 2000.0,
+    progress: bool = False,
+) -> None:
+    """Figs. 3-5 with the Monte Carlo across the boundaries: for gamma = 0.2 and 1.0, the rate
+    along a line that crosses the principal tongue, with its 95% interval, against the
+    hierarchy's rate along the same line (``fig{number}_mc``).
+
+    T = 2000: in the stable region near ``-eta`` the second-moment generator's spectral gap is
+    small and the transient from the initial state is still in a window starting at t = 500
+    (measured: the rate at (0.005, 0.388, 0.195, 1, 0.2) is 1.2e-4 high at T = 1000, z = 4,
+    and right at T = 3000), so the window starts at t = 1000.
+    """
+    from analytic import growth_rate
     from sdesim.ensemble import simulate_batch
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
-    rows: dict[str, list[float]] = {
-        k: []
-        for k in (
-            "gamma",
-            "omega",
-            "b",
-            "mc_rate",
-            "ci_low",
-            "ci_high",
-            "analytic_rate",
-            "contradicts",
+    Omega = CHART_OMEGAS[number]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.2))
+    keys = ("Omega", "gamma", "omega", "b", "mc_rate", "ci_low", "ci_high", "analytic_rate", "z")
+    rows: dict[str, list[float]] = {k: [] for k in keys}
+    lines, pts = {}, []
+    for g in MC_GAMMAS:
+        ch = rep.charts.get((Omega, g)) or stability_chart(
+            ETA, Omega, g, omega_range=OMEGA_RANGE, b_range=B_RANGE
         )
-    }
-    pts = [(ETA, w, b, 1.0, g) for g in MC_GAMMAS for w in MC_OMEGAS for b in MC_BS]
-    res = simulate_batch(pts, paths=paths, t_end=t_end, dt=0.05, progress=progress, chunk=1024)
-    by_gamma = {g: [(p, r) for p, r in zip(pts, res, strict=True) if p[4] == g] for g in MC_GAMMAS}
-    for ax, g, tag in zip(axes, MC_GAMMAS, "ab", strict=True):
-        ch = rep.charts.get((1.0, g)) or stability_chart(
-            ETA, 1.0, g, omega_range=OMEGA_RANGE, b_range=B_RANGE
+        rep.charts[(Omega, g)] = ch
+        b, w_lo, w_hi = crossing_line(ch)
+        omegas = line_omegas(ch, w_lo, w_hi)
+        lines[g] = (ch, b, w_lo, w_hi, omegas)
+        pts += [(ETA, float(w), b, Omega, g) for w in omegas]
+    res = simulate_batch(pts, paths=paths, t_end=t_end, dt=0.05, progress=progress, chunk=2048)
+    k = 0
+    for col, g in enumerate(MC_GAMMAS):
+        ch, b, w_lo, w_hi, omegas = lines[g]
+        top, bottom = axes[0, col], axes[1, col]
+        plot_chart(
+            ch, top, title=rf"({'ab'[col]}) $\gamma$ = {g:g}: the line b = {b:.3f}", legend=False
         )
-        plot_chart(ch, ax, title=rf"({tag}) $\gamma$ = {g:g}: Monte Carlo verdicts", legend=False)
-        from analytic import growth_rate
-
-        for p, r in by_gamma[g]:
-            a = growth_rate(*p).growth_rate
-            lo, hi = r.ci95
-            mc = "unstable" if lo > 0 else ("stable" if hi < 0 else "undecided")
-            marker, color, size = {
-                "unstable": ("+", "r", 8),
-                "stable": ("o", "b", 4),
-                "undecided": ("x", "0.4", 6),
-            }[mc]
-            ax.plot(p[1], p[2], marker=marker, color=color, ms=size, ls="none")
-            bad = mc != "undecided" and ((mc == "unstable") != (a > 0))
-            if bad:
-                ax.plot(p[1], p[2], "ks", ms=10, mfc="none")
-            for k, v in zip(
-                rows, (g, p[1], p[2], r.growth_rate, lo, hi, a, float(bad)), strict=True
+        top.plot(omegas, np.full_like(omegas, b), "m.-", lw=0.8, ms=3)
+        fine = np.linspace(omegas[0], omegas[-1], LINE_ANALYTIC_POINTS)
+        rate = [growth_rate(ETA, float(w), b, Omega, g).growth_rate for w in fine]
+        bottom.plot(fine, rate, "k-", lw=1.0, label="hierarchy")
+        for w in omegas:
+            r = res[k]
+            k += 1
+            a = growth_rate(ETA, float(w), b, Omega, g).growth_rate
+            half = r.half_width
+            z = 1.96 * (r.growth_rate - a) / half if half > 0 else float("inf")
+            color = "r" if abs(z) > Z_LIMIT else "tab:blue"
+            bottom.errorbar(w, r.growth_rate, yerr=half, fmt="o", ms=3, color=color, capsize=2)
+            for key, v in zip(
+                keys, (Omega, g, float(w), b, r.growth_rate, *r.ci95, a, z), strict=True
             ):
-                rows[k].append(v)
-    axes[0].plot([], [], "r+", label="MC unstable")
-    axes[0].plot([], [], "bo", ms=4, label="MC stable")
-    axes[0].plot([], [], "x", color="0.4", label="MC undecided")
-    axes[0].plot([], [], "ks", mfc="none", label="contradicts the chart")
-    axes[0].legend(fontsize=7, loc="upper right")
-    fig.suptitle(rf"Fig. 4 with Monte Carlo verdicts ({paths} paths, T = {t_end:g}, dt = 0.05)")
+                rows[key].append(v)
+        bottom.axhline(0.0, color="0.6", lw=0.6)
+        for w in (w_lo, w_hi):
+            if w is not None:
+                bottom.axvline(w, color="0.5", ls=":", lw=0.8)
+        bottom.set_xlabel(r"$\omega$ [rad/s]")
+        bottom.set_ylabel(r"growth rate of E[Q] [1/s]")
+        bottom.set_title(
+            rf"({'cd'[col]}) along b = {b:.3f}: Monte Carlo (95%) against the hierarchy; "
+            "dotted: the transition curve",
+            fontsize=8,
+        )
+        bottom.errorbar([], [], yerr=[], fmt="o", ms=3, color="tab:blue", label="Monte Carlo")
+        bottom.errorbar([], [], yerr=[], fmt="o", ms=3, color="r", label=f"|z| > {Z_LIMIT:g}")
+        bottom.legend(fontsize=7, loc="lower center")
+    fig.suptitle(
+        rf"Fig. {number} ($\Omega$ = {Omega:g}) across the boundaries: {paths} paths a point, "
+        f"T = {t_end:g}, dt = 0.05"
+    )
     fig.tight_layout()
     _publish(
         rep,
-        "fig4_mc",
+        f"fig{number}_mc",
         fig,
         rows,
-        provenance(figure="4mc", eta=ETA, Omega=1.0, gammas=MC_GAMMAS, paths=paths, t_end=t_end),
+        provenance(
+            figure=f"{number}mc", eta=ETA, Omega=Omega, gammas=MC_GAMMAS, paths=paths, t_end=t_end
+        ),
     )
-    rep.mc_overlay = rows
-    rep.tail = _tail_effect()
+    if rep.mc_overlay is None:
+        rep.mc_overlay = {key: [] for key in keys}
+    for key in keys:
+        rep.mc_overlay[key] += rows[key]
 
 
 def _tail_effect() -> dict[str, Any]:
@@ -352,8 +420,10 @@ def reproduce(
         elif n == 6:
             figure6(rep, results)
     if monte_carlo:
-        say("Fig. 4 with Monte Carlo verdicts")
-        figure4_monte_carlo(rep, paths=mc_paths)
+        for n in sorted(CHART_OMEGAS):
+            say(f"Fig. {n} with the Monte Carlo across its boundaries")
+            figure_monte_carlo(n, rep, paths=mc_paths)
+        rep.tail = _tail_effect()
     return rep
 
 
@@ -458,36 +528,9 @@ def claims(rep: Reproduction) -> list[Claim]:
             )
         )
     if rep.mc_overlay is not None:
-        ov = rep.mc_overlay
-        n = len(ov["gamma"])
-        bad = int(sum(ov["contradicts"]))
-        und = int(
-            sum(1 for lo, hi in zip(ov["ci_low"], ov["ci_high"], strict=True) if lo <= 0 <= hi)
-        )
-        out.append(
-            Claim(
-                "(cross-check) The hierarchy's charts are what a simulation sees.",
-                "holds" if bad == 0 else f"{bad} contradictions",
-                f"Fig. 4 (gamma = 0.2, 1.0) on {n} grid points: Monte Carlo contradicts the "
-                f"shaded verdict at {bad}, is undecided (interval straddles 0) at {und}, "
-                "agrees elsewhere (fig4_mc.png).",
-            )
-        )
+        out.append(mc_overlay_claim(rep.mc_overlay))
     if rep.tail is not None:
-        t = rep.tail
-        (pr, pci, ess), (rr, rci) = t["plain"], t["robust"]
-        out.append(
-            Claim(
-                "(not in the paper) A plain Monte Carlo average of E[Q] finds the growth rate.",
-                "not at small gamma with strong forcing: rare paths carry E[Q]",
-                f"At (eta, omega, b, Omega, gamma) = {t['point']} the hierarchy gives "
-                f"{t['analytic']:+.4f}; the plain average of 4096 paths gives {pr:+.4f} "
-                f"[{pci[0]:+.4f}, {pci[1]:+.4f}] (effective sample size {ess:.1f}), its interval "
-                f"missing the rate; cloning with 16384 paths gives {rr:+.4f} [{rci[0]:+.4f}, "
-                f"{rci[1]:+.4f}]. The hierarchy is right there; `sdesim validate` traces such "
-                "gaps to the sampling.",
-            )
-        )
+        out.append(tail_claim(rep.tail))
     out.append(_secondary_resonance())
     out.append(_erratum())
     out.append(_spurious())
@@ -501,6 +544,63 @@ def claims(rep: Reproduction) -> list[Claim]:
         )
     )
     return out
+
+
+def tail_claim(t: dict[str, Any]) -> Claim:
+    """Plain average against cloning where rare paths carry E[Q]: each interval judged
+    against the hierarchy's rate."""
+    (pr, pci, ess), (rr, rci) = t["plain"], t["robust"]
+    a = t["analytic"]
+    plain_ok, robust_ok = pci[0] <= a <= pci[1], rci[0] <= a <= rci[1]
+    verdict = {
+        (False, True): "not at small gamma with strong forcing: rare paths carry E[Q], cloning "
+        "finds it",
+        (True, True): "here it does, and so does cloning",
+        (False, False): "neither the plain average nor cloning holds the hierarchy's rate",
+        (True, False): "the plain average holds the rate and cloning misses it",
+    }[(plain_ok, robust_ok)]
+    ess_text = "" if ess is None else f" (effective sample size {ess:.1f})"
+    return Claim(
+        "(not in the paper) A plain Monte Carlo average of E[Q] finds the growth rate.",
+        verdict,
+        f"At (eta, omega, b, Omega, gamma) = {t['point']} the hierarchy gives {a:+.4f}; the "
+        f"plain average of 4096 paths gives {pr:+.4f} [{pci[0]:+.4f}, {pci[1]:+.4f}]{ess_text}, "
+        f"its interval {'holding' if plain_ok else 'missing'} the rate; cloning (extrapolated "
+        f"in the population size) with 16384 paths gives {rr:+.4f} [{rci[0]:+.4f}, "
+        f"{rci[1]:+.4f}], {'holding' if robust_ok else 'missing'} it.",
+    )
+
+
+def mc_overlay_claim(ov: dict[str, list[float]]) -> Claim:
+    """The cross-check along the lines of ``fig{3,4,5}_mc``: how many Monte Carlo points lie
+    more than :data:`Z_LIMIT` (in units of their interval) from the hierarchy, and how many
+    settle the sign the other way.  For correct 95% intervals ``|z| > 3`` has a chance of
+    0.27% a point; the claim holds while the count is within the 95% binomial bound of that.
+    """
+    from scipy import stats
+
+    n = len(ov["z"])
+    far = int(sum(abs(z) > Z_LIMIT for z in ov["z"]))
+    wrong = int(
+        sum(
+            (lo > 0 and a < 0) or (hi < 0 and a > 0)
+            for lo, hi, a in zip(ov["ci_low"], ov["ci_high"], ov["analytic_rate"], strict=True)
+        )
+    )
+    und = int(sum(lo <= 0 <= hi for lo, hi in zip(ov["ci_low"], ov["ci_high"], strict=True)))
+    allowed = int(stats.binom.ppf(0.95, n, 2 * stats.norm.sf(Z_LIMIT)))
+    ok = far <= allowed and wrong == 0
+    verdict = "holds" if ok else ("holds in part" if wrong == 0 else "does not hold")
+    worst = max(ov["z"], key=abs) if n else float("nan")
+    return Claim(
+        "(cross-check) The hierarchy's charts are what a simulation sees, at the boundaries too.",
+        verdict,
+        f"On {n} Monte Carlo points along lines that cross the principal tongue (Figs. 3-5, "
+        f"gamma = {', '.join(f'{g:g}' for g in MC_GAMMAS)}; fig3_mc-fig5_mc): {far} lie "
+        f"more than |z| = {Z_LIMIT:g} from the hierarchy's rate (at most {allowed} expected of "
+        f"correct intervals), the largest |z| is {abs(worst):.1f}; {wrong} settle the sign "
+        f"against it and {und} are undecided (interval holds 0, near the boundary).",
+    )
 
 
 def _tongue_width(curve: Any, bm: Any) -> float:

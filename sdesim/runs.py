@@ -39,6 +39,10 @@ def run_result(r: Any) -> dict[str, Any]:
         "window": list(r.estimate.window),
         "half_width": r.half_width,
         "systematic": r.estimate.systematic,
+        "stopped_because": r.stopped_because,
+        "looks": r.looks,
+        "decision": r.decision,
+        "population_bias": r.estimate.population_bias,
     }
 
 

@@ -2,16 +2,28 @@
 
 At each parameter point the Monte Carlo growth rate and its 95% interval are compared with the
 analytic rate (Floquet at gamma = 0, the convergence-checked hierarchy otherwise), and eq. (16)
-and the averaging boundary are reported beside them.  The verdict per point:
+and the averaging boundary are reported beside them.
 
-* ``agree``: the analytic rate lies inside the interval and the interval excludes zero;
-* ``undecided``: the interval straddles zero (the simulation cannot tell stable from unstable);
-* ``disagree``: the analytic rate lies outside, by ``gap`` half-widths.
+Each point is run to a precision that can decide it (:mod:`sdesim.driver.sequential`): paths
+are added until the half-width is at most half the analytic rate's size (so an agreeing
+interval also settles the sign), within a budget of paths and seconds.  Agreement is judged
+by the interval alone, whatever the sign:
 
-A disagreement is then traced to the side that is wrong: the hierarchy (not converged, or an
-edge mode), the scheme (its own exact discrete rate, :func:`sdesim.discrete.scheme_growth_rate`,
-already differs from the analytic one: the step is too coarse), or the Monte Carlo sampling (a
-tail effect: a rerun with four times the paths closes the gap).
+* ``agree``: the analytic rate lies inside the 95% interval;
+* ``disagree``: it lies outside, by ``z = 1.96 (mc - analytic) / half-width``;
+* ``undecided``: it lies inside, but the budget ran out before the interval could tell the
+  sign (the interval straddles 0 while the analytic rate does not sit on it).
+
+The stability verdicts of the two halves are reported apart (``mc_stable``,
+``analytic_stable``).  A disagreement is then tested on *both* sides:
+
+* Monte Carlo: the scheme's own exact discrete rate (:func:`sdesim.discrete.scheme_growth_rate`;
+  the step bias), a rerun at ``dt / 2`` (does the rate move towards the analytic one?), and a
+  rerun with four times the paths and a new seed (sampling, tail);
+* analytic: the hierarchy at twice the truncation, its edge-mode check, continuity in gamma
+  (the rate at ``gamma (1 +- 2 %)``), and at small gamma Floquet's rate at gamma = 0.
+
+The diagnosis says which side failed its checks, or that both held and the disagreement stands.
 """
 
 from __future__ import annotations
@@ -28,6 +40,7 @@ from analytic import averaged_growth_rate, growth_rate, hierarchy_growth_rate, t
 from analytic._validate import ParameterError
 from sdesim.discrete import scheme_growth_rate
 from sdesim.ensemble import PARAM_NAMES, SimulationResult, simulate_batch
+from sdesim.schemes import get_scheme
 
 #: Built-in points: stable, unstable and near-boundary cases, gamma from 0 to 2, the paper's
 #: three Omega values; the reference points of docs/hierarchy.md and the two awkward cases among them.
@@ -49,6 +62,16 @@ DEFAULT_POINTS: tuple[tuple[float, float, float, float, float], ...] = (
 )
 
 
+#: The half-width a point is run to, as a share of the analytic rate's size ...
+DECIDE_SHARE = 0.5
+#: ... but never finer than this (a point on the stability boundary would need without end).
+FINEST_HALFWIDTH = 3e-5
+#: The budget of a validation: paths per point, as a multiple of ``paths`` ...
+BUDGET_FACTOR = 32
+#: ... and wall-clock seconds for the whole Monte Carlo part.
+BUDGET_SECONDS = 240.0
+
+
 @dataclass(frozen=True)
 class PointCheck:
     """The comparison at one point (rates in 1/time)."""
@@ -67,6 +90,13 @@ class PointCheck:
     diagnosis: str
     scheme_rate: float | None = None
     rerun: dict[str, Any] | None = None
+    z: float = 0.0  # 1.96 (mc - analytic) / half-width: |z| <= 1.96 inside the interval
+    mc_stable: bool | None = None
+    analytic_stable: bool = False
+    paths: int = 0
+    stopped_because: str = "paths"
+    suspect: str | None = None  # 'monte carlo' | 'analytic' | 'both' | 'neither' (disagree only)
+    checks: dict[str, Any] | None = None
     result: SimulationResult | None = field(default=None, repr=False, compare=False)
 
     def as_dict(self) -> dict[str, Any]:
@@ -86,6 +116,13 @@ class PointCheck:
                 "diagnosis",
                 "scheme_rate",
                 "rerun",
+                "z",
+                "mc_stable",
+                "analytic_stable",
+                "paths",
+                "stopped_because",
+                "suspect",
+                "checks",
             )
         }
         return {**dict(zip(PARAM_NAMES, self.point, strict=True)), **d}
@@ -133,12 +170,25 @@ def _averaged(point) -> float | None:
     return averaged_growth_rate(eta, omega, b, Omega, gamma)
 
 
-def _verdict(rate: float, ci: tuple[float, float], ref: float) -> tuple[str, float]:
-    half = 0.5 * (ci[1] - ci[0])
-    gap = abs(rate - ref) / half if half > 0 else float("inf")
-    if ci[0] <= 0.0 <= ci[1]:
-        return "undecided", gap
-    return ("agree" if ci[0] <= ref <= ci[1] else "disagree"), gap
+def _verdict(r: SimulationResult | Any, ref: float) -> tuple[str, float, float]:
+    """``(verdict, gap in half-widths, z)`` of a Monte Carlo result against ``ref``."""
+    lo, hi = r.ci95
+    half = 0.5 * (hi - lo)
+    gap = abs(r.growth_rate - ref) / half if half > 0 else float("inf")
+    # in units of the interval's own scale (half-width / 1.96), so that |z| <= 1.96 is inside
+    # it also where a systematic part (drift, step bias) dominates the standard error
+    z = 1.96 * (r.growth_rate - ref) / half if half > 0 else float("inf")
+    if not lo <= ref <= hi:
+        return "disagree", gap, z
+    if lo <= 0.0 <= hi and r.stopped_because not in ("paths", "target_halfwidth") and ref != 0.0:
+        return "undecided", gap, z
+    return "agree", gap, z
+
+
+def precision_targets(rates: Sequence[float]) -> list[float]:
+    """The half-width each point is run to: :data:`DECIDE_SHARE` of the analytic rate's size,
+    at least :data:`FINEST_HALFWIDTH`."""
+    return [max(DECIDE_SHARE * abs(a), FINEST_HALFWIDTH) for a in rates]
 
 
 def validate(
@@ -152,14 +202,23 @@ def validate(
     progress: bool = True,
     say: Callable[[str], None] | None = None,
     noise: str = "auto",
+    target_halfwidth: float | Sequence[float] | None = None,
+    max_paths: int | None = None,
+    max_seconds: float | None = None,
+    adaptive: bool = True,
 ) -> list[PointCheck]:
-    """Compare the Monte Carlo rate with the analytic one at each point; explain disagreements.
+    """Compare the Monte Carlo rate with the analytic one at each point; test both sides where
+    they disagree.
 
     Parameters
     ----------
     points : sequence of ``(eta, omega, b, Omega, gamma)``; default :data:`DEFAULT_POINTS`.
     paths, t_end, dt, scheme, seed, noise : passed to :func:`sdesim.simulate_batch` (all points
-        run in one compiled program per scheme variant).
+        run in one compiled program per scheme variant); ``paths`` is the first look.
+    target_halfwidth : the precision to run each point to; default
+        :func:`precision_targets` of the analytic rates (fine enough to decide each point).
+    max_paths, max_seconds : the budget (default ``32 paths`` per point and 240 s).
+    adaptive : ``False`` runs a fixed ensemble of ``paths`` (no looks).
 
     Returns
     -------
@@ -167,22 +226,32 @@ def validate(
     """
     pts = [tuple(float(x) for x in p) for p in (points if points is not None else DEFAULT_POINTS)]
     note = say or (lambda _m: None)
-    note(f"Monte Carlo: {len(pts)} points x {paths} paths, T = {t_end:g}, dt = {dt:g}")
-    results = simulate_batch(
-        pts,
-        paths=paths,
-        t_end=t_end,
-        dt=dt,
-        scheme=scheme,
-        noise=noise,
-        seed=seed,
-        progress=progress,
-    )
-    checks = []
-    for p, r in zip(pts, results, strict=True):
+    refs = []
+    for p in pts:
         note(f"analytic at {p}")
-        a = growth_rate(*p)
-        verdict, gap = _verdict(r.growth_rate, r.ci95, a.growth_rate)
+        refs.append(growth_rate(*p))
+    seq: dict[str, Any] = {}
+    if adaptive:
+        seq = dict(
+            target_halfwidth=(
+                precision_targets([a.growth_rate for a in refs])
+                if target_halfwidth is None
+                else target_halfwidth
+            ),
+            max_paths=BUDGET_FACTOR * paths if max_paths is None else max_paths,
+            max_seconds=BUDGET_SECONDS if max_seconds is None else max_seconds,
+        )
+        note(
+            f"Monte Carlo: {len(pts)} points from {paths} paths (up to {seq['max_paths']} a "
+            f"point, {seq['max_seconds']:g} s), T = {t_end:g}, dt = {dt:g}"
+        )
+    else:
+        note(f"Monte Carlo: {len(pts)} points x {paths} paths, T = {t_end:g}, dt = {dt:g}")
+    run: dict[str, Any] = dict(t_end=t_end, dt=dt, scheme=scheme, noise=noise, progress=progress)
+    results = simulate_batch(pts, paths=paths, seed=seed, **run, **seq)
+    checks = []
+    for p, r, a in zip(pts, results, refs, strict=True):
+        verdict, gap, z = _verdict(r, a.growth_rate)
         check: dict[str, Any] = dict(
             point=p,
             mc_rate=r.growth_rate,
@@ -195,98 +264,221 @@ def validate(
             averaged_rate=_averaged(p),
             verdict=verdict,
             gap=gap,
+            z=z,
+            mc_stable=r.stable,
+            analytic_stable=bool(a.growth_rate < 0),
+            paths=r.paths,
+            stopped_because=r.stopped_because,
             result=r,
         )
-        diagnosis, extra = _diagnose(
-            p, r, a, verdict, paths, t_end, dt, scheme, noise, seed, progress, note
-        )
+        if verdict == "disagree":
+            note(f"disagreement at {p}: testing both sides")
+            diagnosis, extra = _diagnose(p, r, a, run, seed)
+        else:
+            diagnosis, extra = _note_agreement(p, r, a, verdict), {}
         checks.append(PointCheck(diagnosis=diagnosis, **check, **extra))
     return checks
 
 
-def _diagnose(p, r, a, verdict, paths, t_end, dt, scheme, noise, seed, progress, note):
-    """Which side is wrong where the two halves disagree (and a note where they agree)."""
-    extra: dict[str, Any] = {}
+def _analytic_note(p, a) -> str:
     if a.method == "hierarchy":
         h = a.details[0]
         if h.spurious:
-            note_h = f"hierarchy set aside a truncation mode at {h.raw_growth_rate:+.4g}"
-        else:
-            note_h = ""
+            return f"hierarchy set aside a truncation mode at {h.raw_growth_rate:+.4g}"
+        return ""
+    out = "gamma = 0: Floquet is exact"
+    if p[4] == 0.0:
+        raw = hierarchy_growth_rate(*p, adaptive=False)
+        if raw.spurious and abs(raw.raw_growth_rate - a.growth_rate) > 1e-4:
+            out += (
+                f"; the raw n = 15 hierarchy would say {raw.raw_growth_rate:+.4g} "
+                "(spurious edge mode)"
+            )
+    return out
+
+
+def _note_agreement(p, r, a, verdict) -> str:
+    if verdict == "agree":
+        base = "agree"
     else:
-        note_h = "gamma = 0: Floquet is exact"
-        if p[4] == 0.0:
-            raw = hierarchy_growth_rate(*p, adaptive=False)
-            if raw.spurious and abs(raw.raw_growth_rate - a.growth_rate) > 1e-4:
-                note_h += (
-                    f"; the raw n = 15 hierarchy would say {raw.raw_growth_rate:+.4g} "
-                    "(spurious edge mode)"
+        base = (
+            f"undecided: the analytic rate is inside, but {r.paths} paths ({r.stopped_because}) "
+            f"leave a half-width of {r.half_width:.2g}, too wide to tell the sign"
+        )
+    return "; ".join(x for x in (base, _analytic_note(p, a)) if x)
+
+
+def _monte_carlo_checks(p, r, a, run, seed) -> tuple[list[str], dict[str, Any]]:
+    """What the Monte Carlo side's checks find: a list of failures and the numbers."""
+    found: list[str] = []
+    info: dict[str, Any] = {}
+    half, ref = r.half_width, a.growth_rate
+    # 1. the scheme's own exact rate at dt and dt / 2: its step bias, free of sampling and
+    #    of the analytic side (Richardson: bias(dt) ~ (s(dt) - s(dt/2)) 2^p / (2^p - 1))
+    if r.variant in ("strang", "strang-3pt", "euler", "milstein") or (
+        r.variant == "yoshida4" and p[4] == 0.0
+    ):
+        eta, omega, b, Omega, gamma = p
+        pair: tuple[float, float] | None
+        try:
+            pair = (
+                float(
+                    scheme_growth_rate(r.variant, eta, omega, b, Omega, gamma, r.dt, noise=r.noise)
+                ),
+                float(
+                    scheme_growth_rate(
+                        r.variant, eta, omega, b, Omega, gamma, 0.5 * r.dt, noise=r.noise
+                    )
+                ),
+            )
+        except (ParameterError, ValueError, NotImplementedError):
+            pair = None
+        if pair is not None:
+            s, s2 = pair
+            order = get_scheme(r.variant).weak_order
+            bias = (s - s2) * 2**order / (2**order - 1)
+            info["scheme_rate"] = s
+            info["scheme_bias"] = bias
+            if abs(bias) > half and abs(s - r.growth_rate) <= 2 * half:
+                found.append(
+                    f"step bias: the {r.variant} step's own exact rate is {s:+.5g} at dt = "
+                    f"{r.dt:g} and {s2:+.5g} at dt / 2, a bias of {bias:+.2g} at dt (more than "
+                    "the interval's half-width); refine dt"
                 )
-    if verdict != "disagree":
-        base = {"agree": "both halves agree", "undecided": "the interval straddles 0"}[verdict]
-        return "; ".join(x for x in (base, note_h) if x), extra
-    # 1. the hierarchy itself
-    if a.method == "hierarchy" and not a.converged:
-        return f"hierarchy not converged ({a.details[0].note}): the analytic side is suspect", extra
-    # 2. the scheme's own exact rate
-    if r.variant in ("strang", "strang-3pt", "euler") and p[4] > 0.0:
-        s = scheme_growth_rate(r.variant, *p, dt, noise=r.noise)
-        extra["scheme_rate"] = s
-        half = 0.5 * (r.ci95[1] - r.ci95[0])
-        if abs(s - a.growth_rate) > half and r.ci95[0] - half <= s <= r.ci95[1] + half:
-            return (
-                f"scheme bias: the {r.variant} step's own exact rate at dt = {dt:g} is {s:+.5g}, "
-                f"{s - a.growth_rate:+.2g} from the analytic rate; refine dt"
-            ), extra
-    # 3. the sampling: four times the paths (and the cloning estimator)
-    note(f"rerun at {p} with {4 * paths} paths")
-    (big,) = simulate_batch(
-        [p],
-        paths=4 * paths,
-        t_end=t_end,
-        dt=dt,
-        scheme=scheme,
-        noise=noise,
-        seed=seed + 1,
-        estimator="robust",
-        replicas=16,
-        progress=progress,
+    # 2. a finer step, the same paths
+    (fine,) = simulate_batch(
+        [p], paths=min(r.paths, 4 * 4096), seed=seed, **{**run, "dt": 0.5 * r.dt}
     )
-    v2, g2 = _verdict(big.growth_rate, big.ci95, a.growth_rate)
-    extra["rerun"] = {
-        "paths": 4 * paths,
+    moved = fine.growth_rate - r.growth_rate
+    info["dt_half"] = {
+        "dt": 0.5 * r.dt,
+        "growth_rate": fine.growth_rate,
+        "ci95": list(fine.ci95),
+    }
+    noise = 2 * np.hypot(r.estimate.stderr, fine.estimate.stderr)
+    if fine.ci95[0] <= ref <= fine.ci95[1] or (
+        abs(moved) > noise and abs(fine.growth_rate - ref) < abs(r.growth_rate - ref) - noise
+    ):
+        found.append(
+            f"at dt = {0.5 * r.dt:g} the rate moves to {fine.growth_rate:+.5g} "
+            f"[{fine.ci95[0]:+.5g}, {fine.ci95[1]:+.5g}], towards the analytic rate"
+        )
+    # 3. more paths, a new seed
+    (big,) = simulate_batch([p], paths=4 * r.paths, seed=seed + 1, **{**run, "dt": r.dt})
+    v2, g2, _ = _verdict(big, ref)
+    info["rerun"] = {
+        "paths": 4 * r.paths,
         "growth_rate": big.growth_rate,
         "ci95": list(big.ci95),
         "estimator": big.estimator,
         "verdict": v2,
         "gap": g2,
     }
-    if v2 != "disagree" or g2 < 0.5 * _verdict(r.growth_rate, r.ci95, a.growth_rate)[1]:
-        side = f"Monte Carlo tail bias at {paths} paths ({r.estimator} estimator"
-        if r.diagnostics is not None:
-            side += f"; effective sample size {r.diagnostics.ess:.1f}"
-        return (
-            f"{side}): with {4 * paths} paths the rate is {big.growth_rate:+.5g} "
-            f"[{big.ci95[0]:+.5g}, {big.ci95[1]:+.5g}], {v2} with the analytic "
-            f"{a.growth_rate:+.5g}; the analytic side stands"
-        ), extra
-    return ("unexplained: the rerun with 4x paths still disagrees; check dt and the window"), extra
+    if v2 != "disagree":
+        found.append(
+            f"sampling: with {4 * r.paths} paths and a new seed the rate is "
+            f"{big.growth_rate:+.5g} [{big.ci95[0]:+.5g}, {big.ci95[1]:+.5g}], which holds "
+            "the analytic rate"
+        )
+    return found, info
+
+
+def _analytic_checks(p, r, a) -> tuple[list[str], dict[str, Any]]:
+    """What the analytic side's checks find: a list of failures and the numbers."""
+    found: list[str] = []
+    info: dict[str, Any] = {}
+    half, ref = r.half_width, a.growth_rate
+    if a.method != "hierarchy":
+        return found, {"floquet": "exact at gamma = 0 (to its integration tolerance)"}
+    h = a.details[0]
+    if not a.converged:
+        found.append(f"hierarchy not converged ({h.note})")
+    # 1. a larger truncation
+    eta, omega, b, Omega, g = p
+    n2 = min(2 * h.truncation, 120)
+    big = hierarchy_growth_rate(eta, omega, b, Omega, g, n2, adaptive=False)
+    info["truncation"] = {"n": h.truncation, "n_check": n2, "rate": big.growth_rate}
+    if abs(big.growth_rate - ref) > 0.5 * half:
+        found.append(
+            f"truncation: at n = {n2} the hierarchy says {big.growth_rate:+.5g} "
+            f"({big.growth_rate - ref:+.2g})"
+        )
+    # 2. the edge-mode check: a mode set aside that the Monte Carlo would match
+    if h.spurious and abs(h.raw_growth_rate - r.growth_rate) <= 2 * half:
+        found.append(
+            f"edge mode: the mode set aside at {h.raw_growth_rate:+.5g} is what the Monte "
+            "Carlo sees"
+        )
+    # 3. continuity in gamma
+    lo_g, hi_g = (
+        hierarchy_growth_rate(eta, omega, b, Omega, g * (1 + s)).growth_rate for s in (-0.02, 0.02)
+    )
+    jump = abs(ref - 0.5 * (lo_g + hi_g))
+    info["continuity"] = {"gamma": [0.98 * g, 1.02 * g], "rates": [lo_g, hi_g], "jump": jump}
+    if jump > max(half, 10 * abs(hi_g - lo_g)):
+        found.append(
+            f"continuity: the rate at gamma = {g:g} is {jump:.2g} off the mean of its "
+            f"neighbours at gamma (1 +- 2%)"
+        )
+    # 4. gamma -> 0: Floquet
+    if g <= 0.05:
+        fl = growth_rate(eta, omega, b, Omega, 0.0).growth_rate
+        info["floquet_gamma0"] = fl
+        if abs(fl - ref) > abs(fl - r.growth_rate) + half:
+            found.append(
+                f"gamma -> 0: Floquet's rate {fl:+.5g} is nearer the Monte Carlo than the "
+                "hierarchy is"
+            )
+    return found, info
+
+
+def _diagnose(p, r, a, run, seed) -> tuple[str, dict[str, Any]]:
+    """Which side fails its checks where the two halves disagree."""
+    mc, mc_info = _monte_carlo_checks(p, r, a, run, seed)
+    an, an_info = _analytic_checks(p, r, a)
+    extra: dict[str, Any] = {
+        "scheme_rate": mc_info.pop("scheme_rate", None),
+        "rerun": mc_info.pop("rerun", None),
+        "checks": {"monte_carlo": {**mc_info, "failed": mc}, "analytic": {**an_info, "failed": an}},
+    }
+    head = "disagree: "
+    if mc and an:
+        extra["suspect"] = "both"
+        text = (
+            "both sides fail checks: Monte Carlo: " + "; ".join(mc) + ". Analytic: " + "; ".join(an)
+        )
+    elif mc:
+        extra["suspect"] = "monte carlo"
+        text = "the Monte Carlo side is suspect: " + "; ".join(mc) + "; the analytic side holds"
+    elif an:
+        extra["suspect"] = "analytic"
+        text = "the analytic side is suspect: " + "; ".join(an) + "; the Monte Carlo side holds"
+    else:
+        extra["suspect"] = "neither"
+        text = (
+            "both sides pass their checks (scheme rate, dt / 2, 4x paths; truncation, edge "
+            "modes, continuity in gamma): the disagreement stands"
+        )
+    return head + text, extra
 
 
 def format_table(checks: Sequence[PointCheck]) -> str:
     """A fixed-width table for the terminal."""
     head = (
         f"{'eta':>6} {'omega':>6} {'b':>5} {'Omega':>5} {'gamma':>5} | {'MC rate':>10} "
-        f"{'+-95%':>8} {'est':>6} | {'analytic':>10} {'method':>9} | {'verdict':>9} {'gap':>5}"
+        f"{'+-95%':>8} {'est':>6} {'paths':>7} | {'analytic':>10} {'method':>9} | "
+        f"{'verdict':>9} {'z':>5} {'MC':>8}"
     )
     lines = [head, "-" * len(head)]
     for c in checks:
         e, w, b, O, g = c.point  # noqa: E741
         half = 0.5 * (c.mc_ci95[1] - c.mc_ci95[0])
+        sign = {True: "stable", False: "unstable", None: "?"}[c.mc_stable]
+        z = f"{c.z:+5.1f}" if abs(c.z) < 1e3 else (">+999" if c.z > 0 else "<-999")
         lines.append(
             f"{e:6g} {w:6g} {b:5g} {O:5g} {g:5g} | {c.mc_rate:+10.6f} {half:8.2g} "
-            f"{c.mc_estimator:>6} | {c.analytic_rate:+10.6f} {c.analytic_method:>9} | "
-            f"{c.verdict:>9} {c.gap:5.1f}"
+            f"{c.mc_estimator:>6} {c.paths:7d} | {c.analytic_rate:+10.6f} "
+            f"{c.analytic_method:>9} | {c.verdict:>9} {z:>5} {sign:>8}"
         )
         lines.append(f"{'':>33}{c.diagnosis}")
     return "\n".join(lines)

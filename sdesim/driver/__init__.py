@@ -7,6 +7,8 @@ One idea a module:
 - :mod:`~sdesim.driver.mesh`: the split of a chunk over devices and processes;
 - :mod:`~sdesim.driver.loops`: the one chunk loop and the host-side accumulators;
 - :mod:`~sdesim.driver.results`: :class:`SimulationResult` and :class:`ForcedResponse`;
+- :mod:`~sdesim.driver.sequential`: when a sequential ensemble stops (a precision, a verdict,
+  a budget);
 - :mod:`~sdesim.driver.api`: :func:`simulate`, :func:`simulate_batch`,
   :func:`forced_response`.
 
@@ -24,6 +26,7 @@ from sdesim.driver.config import (
 )
 from sdesim.driver.mesh import clear_cache
 from sdesim.driver.results import ForcedResponse, SimulationOverflowError, SimulationResult
+from sdesim.driver.sequential import StoppingRule, decision_interval, make_rules
 
 __all__ = [
     "EnsembleConfig",
@@ -33,9 +36,12 @@ __all__ = [
     "PARAM_NAMES",
     "SimulationOverflowError",
     "SimulationResult",
+    "StoppingRule",
     "clear_cache",
+    "decision_interval",
     "forced_response",
     "make_config",
+    "make_rules",
     "simulate",
     "simulate_batch",
 ]

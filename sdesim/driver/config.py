@@ -24,7 +24,7 @@ from analytic._validate import (
     check_positive,
     check_real,
 )
-from sdesim.estimators import window_mask
+from sdesim.estimators import PopulationLayout, population_layout, window_mask
 from sdesim.schemes import NOISE_CHOICES, SCHEME_CHOICES, Scheme
 
 __all__ = [
@@ -66,7 +66,8 @@ class EnsembleConfig:
     dtype : ``'float64'`` or ``'float32'``.
     seed : the seed of every path's key.
     estimator : ``'auto'``, ``'plain'`` or ``'robust'``.
-    replicas : replica populations of the cloning estimator.
+    replicas : groups of the cloning estimator (each a population of ``4 m`` paths and one of
+        ``m``), or ``None`` for :func:`sdesim.estimators.population_layout`'s choice.
     theta0, dtheta0 : the initial state.
     window : the fitting window, or ``None`` for the second half of the grid.
     devices : the jax devices the paths are split over.
@@ -82,7 +83,7 @@ class EnsembleConfig:
     dtype: str = "float64"
     seed: int = 0
     estimator: str = "auto"
-    replicas: int = 16
+    replicas: int | None = None
     theta0: float = 1.0
     dtheta0: float = 0.0
     window: tuple[float, float] | None = None
@@ -105,6 +106,11 @@ class EnsembleConfig:
     def times(self) -> np.ndarray:
         """The save grid, shape ``(n_save + 1,)`` (made once: every layer and result reads it)."""
         return np.arange(self.n_save + 1) * self.save_every
+
+    @property
+    def layout(self) -> PopulationLayout:
+        """The cloning estimator's groups for these paths."""
+        return population_layout(self.paths, self.replicas)
 
     @property
     def q0(self) -> float:
@@ -227,17 +233,14 @@ def make_config(
         dtype=check_choice("dtype", dtype, DTYPES),
         seed=check_int("seed", seed, lo=0, hi=2**32 - 1),
         estimator=check_choice("estimator", estimator, ESTIMATORS),
-        replicas=check_int("replicas", replicas, lo=2),
+        replicas=None if replicas is None else check_int("replicas", replicas, lo=2),
         theta0=float(check_real("theta0", theta0)),
         dtheta0=float(check_real("dtheta0", dtheta0)),
         window=None if window is None else (float(window[0]), float(window[1])),
         devices=devices,
     )
-    if cfg.estimator != "plain" and cfg.paths // cfg.replicas < 2:
-        raise ParameterError(
-            f"paths = {cfg.paths} is too few for replicas = {cfg.replicas}: the cloning "
-            f"estimator needs paths >= 2 * replicas = {2 * cfg.replicas}"
-        )
+    if cfg.estimator != "plain":
+        cfg.layout  # noqa: B018 - raises when the paths cannot make the cloning groups
     check_feasible(cfg, points.shape[0])  # first: the window's check builds the save grid
     if homogeneous:
         if cfg.theta0 == 0.0 and cfg.dtheta0 == 0.0:
@@ -260,7 +263,8 @@ def planned_bytes(cfg: EnsembleConfig, n_points: int) -> float:
     state = 12 * chunk  # state, coefficients and the loop's temporaries
     draws = 256 * 2 * chunk  # at most one Gaussian draw of 256 steps x 2 sub-intervals
     blocks = max(1, min(cfg.chunk, cfg.paths) // 128) * n_points
-    per_save = 3 * max(blocks, cfg.replicas * n_points) + 3 * 32 * n_points
+    groups = 2 * (cfg.replicas or 8)
+    per_save = 3 * max(blocks, groups * n_points) + 3 * 32 * n_points
     return 8.0 * (state + draws + 2 * (cfg.n_save + 1) * per_save)
 
 

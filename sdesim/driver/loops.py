@@ -8,10 +8,17 @@ never by the number of paths or steps.
 
 Plain blocks are merged on the host into fixed batches (block ``j`` goes to batch ``j mod
 B``) in increasing ``j``, so results are bit-identical for every chunk size and device count.
+
+An accumulator can be *grown* (:meth:`PlainSums.grow`, :meth:`PopulationCurves.grow`): the
+next :func:`run_chunks` runs only the paths it has not seen, so a sequential ensemble
+(:mod:`sdesim.driver.sequential`) adds paths look by look. Looks fall on whole blocks or
+populations, so a run grown to ``N`` paths simulates exactly the paths of one run of ``N``
+(cloning groups: bit for bit; plain batches keep the first look's block size).
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from dataclasses import dataclass
@@ -29,7 +36,15 @@ from sdesim.model import Params
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
 
-__all__ = ["BATCHES", "Meter", "PlainSums", "PopulationCurves", "SquareSums", "run_chunks"]
+__all__ = [
+    "BATCHES",
+    "Meter",
+    "PlainSums",
+    "PopulationCurves",
+    "PowerSums",
+    "SquareSums",
+    "run_chunks",
+]
 
 BATCHES = 32  # fixed groups of global path indices for the jackknife
 _MAX_BLOCK = 128  # paths per in-program reduction block
@@ -59,11 +74,25 @@ class PlainSums:
 
     reduction, label, unit = "plain", "sdesim chunks", "chunk"
 
-    def __init__(self, cfg: EnsembleConfig, n_points: int):
-        self.cfg, self.group = cfg, block_size(cfg.paths)
+    offset = 0
+
+    def __init__(self, cfg: EnsembleConfig, n_points: int, block: int | None = None):
+        self.cfg, self.group = cfg, block or block_size(cfg.paths)
         self.acc = np.full((n_points, BATCHES, cfg.n_save, 3), -np.inf)
         self.counts = np.zeros(BATCHES, dtype=np.int64)
-        self.total = cfg.paths
+        self.total, self.done = cfg.paths, 0
+
+    def grow(self, paths: int) -> None:
+        """Ask for ``paths`` paths in all (the next run adds the missing ones)."""
+        if self.done % self.group:
+            raise ValueError("a plain run grows only from a whole number of blocks")
+        self.total = max(self.total, paths)
+
+    def select(self, keep: np.ndarray) -> PlainSums:
+        """The accumulator of the points ``keep`` (an index array) alone."""
+        out = copy.copy(self)
+        out.acc, out.counts = self.acc[keep].copy(), self.counts.copy()
+        return out
 
     def chunk_paths(self, ndev: int) -> int:
         return _round_chunk(self.cfg.chunk, self.group * ndev, self.cfg.paths)
@@ -93,24 +122,54 @@ class PlainSums:
 
 
 class PopulationCurves:
-    """Per-replica ``log E[Q](t)`` by cloning, shape ``(points, replicas, T)``."""
+    """Per-population ``log E[Q^power](t)`` by cloning, shape ``(points, populations, T)``.
+
+    ``size`` paths a population; population ``k`` takes the global path indices
+    ``offset + k size ...`` (the two population sizes of a cloning group use disjoint
+    ranges, so they see independent noise).
+    """
 
     reduction, label, unit = "robust", "sdesim populations", "population chunk"
 
-    def __init__(self, cfg: EnsembleConfig, n_points: int):
-        self.cfg, self.group = cfg, cfg.paths // cfg.replicas
-        self.acc = np.empty((n_points, cfg.replicas, cfg.n_save))
-        self.total = cfg.replicas * self.group
+    def __init__(
+        self,
+        cfg: EnsembleConfig,
+        n_points: int,
+        size: int,
+        count: int,
+        offset: int,
+        power: float = 1.0,
+    ):
+        self.cfg, self.group, self.offset, self.power = cfg, size, offset, power
+        self.count, self.done = count, 0
+        self.first_total = count * size  # fixes the chunk: growing compiles nothing new
+        self.acc = np.empty((n_points, 0, cfg.n_save))
+
+    @property
+    def total(self) -> int:
+        return self.count * self.group
+
+    def grow(self, count: int) -> None:
+        """Ask for ``count`` populations in all."""
+        self.count = max(self.count, count)
+
+    def select(self, keep: np.ndarray) -> PopulationCurves:
+        out = copy.copy(self)
+        out.acc = self.acc[keep].copy()
+        return out
 
     def chunk_paths(self, ndev: int) -> int:
         m = self.group
-        npop = max(1, min(self.cfg.chunk, self.total) // m)
+        npop = max(1, min(self.cfg.chunk, self.first_total) // m)
         return -(-npop // ndev) * ndev * m  # whole populations on every device; extras dropped
 
     def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
         pops = first // self.group + np.arange(out.shape[-1])
-        keep = pops < self.cfg.replicas
-        self.acc[:, pops[keep]] = np.moveaxis(out, 0, -1)[:, keep]
+        keep = pops < self.count
+        new = np.moveaxis(out, 0, -1)[:, keep]
+        if pops[0] != self.acc.shape[1]:
+            raise RuntimeError("populations absorbed out of order")  # pragma: no cover
+        self.acc = np.concatenate([self.acc, new], axis=1)
 
     def result(self) -> np.ndarray:
         lq0 = math.log(self.cfg.q0)
@@ -118,15 +177,60 @@ class PopulationCurves:
         return np.concatenate([np.full(curves.shape[:-1] + (1,), lq0), curves], axis=-1)
 
 
+class PowerSums:
+    """Per-batch ``log sum Q^s`` for each exponent ``s`` and ``sum log Q``, shape
+    ``(points, B, T, len(powers) + 1)`` (the moment Lyapunov function, :mod:`sdesim.spectrum`)."""
+
+    reduction, label, unit = "powers", "sdesim moments", "chunk"
+    offset = 0
+
+    def __init__(self, cfg: EnsembleConfig, n_points: int, powers: tuple[float, ...]):
+        self.cfg, self.group, self.powers = cfg, block_size(cfg.paths), tuple(powers)
+        k = len(self.powers)
+        self.acc = np.zeros((n_points, BATCHES, cfg.n_save, k + 1))
+        self.acc[..., :k] = -np.inf
+        self.counts = np.zeros(BATCHES, dtype=np.int64)
+        self.total, self.done = cfg.paths, 0
+
+    chunk_paths = PlainSums.chunk_paths
+
+    def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
+        out = np.moveaxis(out, 0, -2)  # (points, blocks, n_save, k + 1)
+        k = len(self.powers)
+        for b in range(out.shape[1]):
+            n_in = int(valid[b * self.group : (b + 1) * self.group].sum())
+            if n_in == 0:
+                continue
+            g = (first // self.group + b) % BATCHES
+            self.counts[g] += n_in
+            a = self.acc[:, g]
+            a[..., :k] = np.logaddexp(a[..., :k], out[:, b, :, :k])
+            a[..., k] += out[:, b, :, k]
+
+    def result(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(stats, counts)`` with the initial state at ``t = 0`` prepended."""
+        lq0 = math.log(self.cfg.q0)
+        with np.errstate(divide="ignore"):
+            log_n = np.log(self.counts)  # -inf for an empty batch
+        k = len(self.powers)
+        start = np.empty(self.acc.shape[:2] + (1, k + 1))
+        for j, s in enumerate(self.powers):
+            start[:, :, 0, j] = log_n + s * lq0
+        start[:, :, 0, k] = self.counts * lq0
+        return np.concatenate([start, self.acc], axis=2), self.counts
+
+
 class SquareSums:
     """``E[th^2](t)`` of eq. (6), shape ``(points, T)``."""
 
     reduction, label, unit = "forced", "sdesim forced", "forced chunk"
 
+    offset = 0
+
     def __init__(self, cfg: EnsembleConfig, n_points: int):
         self.cfg, self.group = cfg, block_size(cfg.paths)
         self.acc = np.zeros((n_points, cfg.n_save))
-        self.total = cfg.paths
+        self.total, self.done = cfg.paths, 0
 
     chunk_paths = PlainSums.chunk_paths
 
@@ -161,7 +265,7 @@ def run_chunks(
     eps3: float = 0.0,
     sync_amplitude: float = 0.0,
 ) -> Any:
-    """Run every chunk of ``acc``'s paths for ``points`` and return ``acc.result()``."""
+    """Run the chunks of ``acc``'s paths not yet run for ``points``; return ``acc.result()``."""
     ndev = len(cfg.devices)
     chunk = acc.chunk_paths(ndev)
     spec = ProgramSpec(
@@ -178,19 +282,24 @@ def run_chunks(
         theta0=cfg.theta0,
         dtheta0=cfg.dtheta0,
         sync_amplitude=sync_amplitude,
+        power=getattr(acc, "power", 1.0),
+        powers=getattr(acc, "powers", ()),
     )
     run = Runner(spec, cfg.devices)
     meter.compile_s += run.compile_s
     params = params_arrays(points, eps3, cfg.dtype)
-    n_chunks = math.ceil(acc.total / chunk)
+    start, stop = acc.done, acc.total
+    n_chunks = math.ceil((stop - start) / chunk)
     bar = tqdm(range(n_chunks), disable=not progress, desc=acc.label, leave=False)
     started = time.perf_counter()
     with Stage(acc.unit, n_chunks) as stage:
         for c in stage.track(bar):
-            idx = np.arange(c * chunk, (c + 1) * chunk)
-            valid = idx < acc.total
-            out = run(params, np.uint32(cfg.seed), idx.astype(np.uint32), valid)
-            acc.absorb(c * chunk, out, valid)
+            first = start + c * chunk
+            idx = np.arange(first, first + chunk)
+            valid = idx < stop
+            out = run(params, np.uint32(cfg.seed), (acc.offset + idx).astype(np.uint32), valid)
+            acc.absorb(first, out, valid)
+    acc.done = stop
     meter.run_s += time.perf_counter() - started
-    meter.path_steps += float(min(n_chunks * chunk, acc.total)) * cfg.steps * points.shape[0]
+    meter.path_steps += float(stop - start) * cfg.steps * points.shape[0]
     return acc.result()

@@ -32,6 +32,7 @@ _OUT_SPECS = {
     "plain": P(None, None, AXIS, None),
     "robust": P(None, None, AXIS),
     "forced": P(None, None, AXIS),
+    "powers": P(None, None, AXIS, None),
 }
 
 

@@ -17,6 +17,10 @@ batch. Three reductions, one per kind of run:
     population: ``log mean(w)`` per population, then resampling.
 ``forced``
     eq. (6) is affine, so no renormalisation: per block, ``sum th^2``.
+``powers``
+    as ``plain``, but per block ``log sum Q^s`` for each exponent ``s`` of
+    :attr:`ProgramSpec.powers` and ``sum log Q`` (the moment Lyapunov function and the
+    almost-sure exponent, :mod:`sdesim.spectrum`).
 
 Sums over paths are pairwise elementwise adds in a fixed order
 (:func:`sdesim.estimators.tree_sum`), so a block's statistics do not depend on the chunk size
@@ -63,6 +67,8 @@ class ProgramSpec:
     theta0: float
     dtheta0: float
     sync_amplitude: float = 0.0  # forced runs: synchronised_gamma with this A_sync; 0 = off
+    power: float = 1.0  # robust runs: the paths are weighted by Q^power (moment p = 2 power)
+    powers: tuple[float, ...] = ()  # 'powers' runs: the exponents s of log sum Q^s per block
 
     @property
     def steps_per_draw(self) -> int:
@@ -165,7 +171,10 @@ def block_stats(octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int) 
     return jnp.stack([s1, s2, mx], axis=-1)
 
 
-def _plain(spec: ProgramSpec):
+def _renormalised(spec: ProgramSpec, reduce: Any):
+    """The chunk program of the renormalised reductions: ``reduce(octaves, r, valid)`` of the
+    paths' ``Q = 2^octaves r`` at every save time."""
+
     def run(params: Params, seed: jax.Array, indices: jax.Array, valid: jax.Array):
         sch = spec.scheme
         coeffs, stream, state = _initial(spec, params, seed, indices)
@@ -177,12 +186,16 @@ def _plain(spec: ProgramSpec):
             k, r = split_octaves(q_form(*sch.observe(state)))
             octaves = octaves + 2 * k
             state = sch.wrap(sch.rescale(state, jnp.ldexp(jnp.ones_like(r), -k)))
-            return (state, octaves), block_stats(octaves, r, valid, spec.group)
+            return (state, octaves), reduce(octaves, r, valid)
 
         _, out = lax.scan(outer, (state, octaves), jnp.arange(spec.n_save, dtype=jnp.uint32))
-        return out  # (n_save, points, chunk // group, 3)
+        return out  # (n_save, points, chunk // group, statistics)
 
     return run
+
+
+def _plain(spec: ProgramSpec):
+    return _renormalised(spec, lambda o, r, v: block_stats(o, r, v, spec.group))
 
 
 def _robust(spec: ProgramSpec):
@@ -192,7 +205,9 @@ def _robust(spec: ProgramSpec):
         sch = spec.scheme
         dt = jnp.dtype(spec.dtype)
         coeffs, stream, state = _initial(spec, params, seed, indices)
-        pkeys = jax.vmap(lambda p: noise_mod.population_key(seed, p))(indices[::m] // m)
+        # a population's resampling stream is keyed by its first global path index, unique
+        # whatever the population sizes (the two sizes of a cloning group included)
+        pkeys = jax.vmap(lambda p: noise_mod.population_key(seed, p))(indices[::m])
         state = sch.rescale(state, lax.rsqrt(q_form(*sch.observe(state))))
 
         def outer(state, j):
@@ -201,7 +216,7 @@ def _robust(spec: ProgramSpec):
             u = jax.vmap(lambda k: jax.random.uniform(jax.random.fold_in(k, j), (), dtype=dt))(
                 pkeys
             )
-            log_mean_w, pick = cloning_step(q, u, m)
+            log_mean_w, pick = cloning_step(q if spec.power == 1.0 else q**spec.power, u, m)
             state = jax.tree_util.tree_map(pick, sch.rescale(state, lax.rsqrt(q)))
             return sch.wrap(state), log_mean_w
 
@@ -234,4 +249,26 @@ def _forced(spec: ProgramSpec):
     return run
 
 
-PROGRAMS = {"plain": _plain, "robust": _robust, "forced": _forced}
+def power_stats(
+    octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int, powers: tuple[float, ...]
+) -> jax.Array:
+    """Per block of ``block`` paths, with ``Q_i = 2^octaves_i r_i``: ``log sum Q^s`` for each
+    ``s`` in ``powers``, then ``sum log Q``; shape ``(..., blocks, len(powers) + 1)``."""
+    log_q = octaves.astype(r.dtype) * _LN2 + jnp.log(r)
+    log_q = log_q.reshape(log_q.shape[:-1] + (-1, block))
+    ok = valid.reshape(-1, block)
+    out = []
+    for s in powers:
+        x = jnp.where(ok, s * log_q, -jnp.inf)
+        top = jnp.max(x, axis=-1, keepdims=True)
+        top = jnp.where(jnp.isfinite(top), top, 0.0)
+        out.append(jnp.log(tree_sum(jnp.exp(x - top))) + top[..., 0])
+    out.append(tree_sum(jnp.where(ok, log_q, 0.0)))
+    return jnp.stack(out, axis=-1)
+
+
+def _powers(spec: ProgramSpec):
+    return _renormalised(spec, lambda o, r, v: power_stats(o, r, v, spec.group, spec.powers))
+
+
+PROGRAMS = {"plain": _plain, "robust": _robust, "forced": _forced, "powers": _powers}

@@ -68,6 +68,14 @@ class SimulationResult:
     runtime_s : wall time of the call that made it (all its points; compilation included).
     compile_s : the part of ``runtime_s`` spent compiling.
     path_steps : path-steps that call simulated (all points and runs).
+    stopped_because : why the ensemble stopped (:data:`sdesim.driver.sequential.REASONS`):
+        ``'paths'`` for a fixed ensemble; for a sequential one ``'target_halfwidth'``,
+        ``'decided'``, ``'systematic'`` (the interval's systematic part alone exceeds the
+        target), ``'max_paths'`` or ``'max_seconds'``. ``paths`` is then the paths it used.
+    looks : looks the sequential rule took (1 for a fixed ensemble).
+    decision : for ``decide``: ``verdict`` ('stable', 'unstable', 'undecided'), its ``level``
+        and ``interval`` (Bonferroni over ``looks_planned``), and for an undecided run
+        ``paths_needed`` (extrapolated); else ``None``.
     """
 
     growth_rate: float
@@ -89,6 +97,9 @@ class SimulationResult:
     runtime_s: float = field(repr=False, default=float("nan"))
     compile_s: float = field(repr=False, default=0.0)
     path_steps: float = field(repr=False, default=0.0)
+    stopped_because: str = "paths"
+    looks: int = field(repr=False, default=1)
+    decision: dict | None = field(repr=False, default=None)
 
     @property
     def half_width(self) -> float:

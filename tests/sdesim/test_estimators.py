@@ -11,8 +11,6 @@ from sdesim import (
     least_squares_slope,
     needs_robust,
     plain_estimate,
-    scheme_growth_rate,
-    simulate,
     tail_diagnostics,
 )
 from sdesim.estimators import window_mask
@@ -46,26 +44,3 @@ def test_tail_diagnostic():
     d = tail_diagnostics(np.log(q.sum()), np.log((q**2).sum()), np.log(q.max()), 4)
     assert d.ess == pytest.approx(100.0**2 / (97.0**2 + 3)) and d.max_share == pytest.approx(0.97)
     assert needs_robust(d)[0]
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize(
-    ("estimator", "point"),
-    [
-        ("plain", (ETA, 0.5, 0.1, 1.0, 0.5)),
-        ("robust", (ETA, 1.0, 0.3, 1.0, 1.0)),
-    ],
-)
-def test_interval_coverage_over_seeds(estimator, point):
-    # 24 seeds; reference: the scheme's exact discrete rate (no step bias in the comparison).
-    # Binomial test of the number of intervals holding it against p = 0.95, two-sided, at the
-    # 1% level (a correct 95% interval fails this one time in a hundred).
-    exact = scheme_growth_rate("default", *point, 0.05)
-    seeds = range(24)
-    hits = 0
-    for s in seeds:
-        r = simulate(
-            *point, paths=1024, t_end=400.0, estimator=estimator, replicas=8, seed=s, progress=False
-        )
-        hits += r.ci95[0] < exact < r.ci95[1]
-    assert stats.binomtest(hits, len(seeds), 0.95).pvalue > 0.01, hits

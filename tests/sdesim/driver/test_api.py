@@ -49,7 +49,12 @@ QUICK = dict(progress=False, t_end=20.0)
         (dict(dtype="float16"), "dtype = 'float16'"),
         (dict(forced=True), "eps3 = None"),
         (dict(window=(15.0, 15.5)), "window"),
-        (dict(paths=20, estimator="robust"), "replicas = 16"),
+        (dict(paths=20, estimator="robust", replicas=16), "replicas = 16"),
+        (dict(paths=19, estimator="robust"), "paths = 19 is too few for replicas = 2"),
+        (dict(target_halfwidth=0.0), "target_halfwidth = 0"),
+        (dict(target_halfwidth=1e-3, max_paths=10), "max_paths = 10"),
+        (dict(max_seconds=5.0), "give target_halfwidth or decide"),
+        (dict(forced=True, eps3=1.0, decide=True), "fixed ensemble"),
     ],
 )
 def test_bad_input_is_a_parameter_error(kwargs, match):

@@ -48,7 +48,7 @@ def test_config_is_frozen_and_realises_the_grid():
     [
         (dict(noise="pink"), "noise = 'pink' is not allowed"),
         (dict(scheme="rk4"), "scheme = 'rk4' is not allowed"),
-        (dict(paths=10, estimator="robust"), "paths >= 2 \\* replicas = 32"),
+        (dict(paths=10, estimator="robust"), "paths >= 10 \\* replicas = 160"),
         (dict(theta0=0.0), r"\(theta0, dtheta0\) = \(0, 0\)"),
         (dict(window=(999.5, 1000.0)), "window"),
         (dict(save_every=0.01), "save_every = 0.01 is outside"),

@@ -1,0 +1,178 @@
+"""Ensembles run to a precision or to a verdict: the stopping rules, apart from the loop.
+
+A sequential run looks at its estimate after ``P_0, 2 P_0, 4 P_0, ...`` paths (never more than
+``max_paths``, and not past ``max_seconds``), and stops at the first look where its rule is met:
+
+precision (``target_halfwidth = d``)
+    the 95% interval's half-width is at most ``d``: the fixed-width sequential confidence
+    interval of Chow & Robbins (Ann. Math. Statist. 36, 457-462, 1965), with the looks on a
+    doubling schedule.  Its coverage after stopping tends to the nominal 95% as ``d -> 0``; for
+    the ensembles here it is measured by the coverage tests (tests/sdesim/driver).  When the
+    part of the interval that paths cannot shrink (the gamma = 0 step bias) is already wider
+    than ``d``, no number of paths can reach it and the run stops saying so (``systematic``).
+verdict (``decide``)
+    the sign of the rate is settled at 95% *over all the looks*: with ``L`` looks planned, each
+    look tests at level ``0.05 / L`` (the Bonferroni bound on the chance that any look errs,
+    the simplest of the alpha-spending rules of group-sequential testing, Lan & DeMets,
+    Biometrika 70, 659-663, 1983; conservative, and valid whatever the looks' correlation).
+    A run that reaches its budget undecided reports the half-width reached and the paths a
+    decision would need (an extrapolation: the standard error falls like ``1/sqrt(P)``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from analytic._validate import ParameterError, check_int, check_positive
+from sdesim.estimators import GrowthRateEstimate
+
+__all__ = [
+    "StoppingRule",
+    "make_rules",
+    "schedule",
+    "decision_interval",
+    "stop_reason",
+    "paths_to_decide",
+    "DEFAULT_BUDGET_FACTOR",
+    "REASONS",
+]
+
+#: Without ``max_paths``, a sequential run may grow to this many times its first paths.
+DEFAULT_BUDGET_FACTOR = 64
+#: What ``stopped_because`` can say.
+REASONS = (
+    "paths",  # a fixed ensemble: no rule asked for
+    "target_halfwidth",
+    "decided",
+    "systematic",
+    "max_paths",
+    "max_seconds",
+)
+
+
+@dataclass(frozen=True)
+class StoppingRule:
+    """When a sequential ensemble stops (see the module docstring).
+
+    Attributes
+    ----------
+    target_halfwidth : the 95% half-width to reach [1/time], or ``None``.
+    decide : stop as soon as the sign of the rate is settled.
+    max_paths : the most paths a point may use.
+    max_seconds : wall-clock budget of the whole call [s] (``inf``: none).
+    alpha : error rate of the sign verdict over all looks.
+    """
+
+    target_halfwidth: float | None = None
+    decide: bool = False
+    max_paths: int = 0
+    max_seconds: float = math.inf
+    alpha: float = 0.05
+
+    @property
+    def sequential(self) -> bool:
+        return self.target_halfwidth is not None or self.decide
+
+
+def make_rules(
+    n_points: int,
+    paths: int,
+    target_halfwidth: Any,
+    decide: bool,
+    max_paths: int | None,
+    max_seconds: float | None,
+) -> tuple[StoppingRule, ...]:
+    """Check the public keywords of a sequential run and freeze them, one rule a point.
+
+    ``target_halfwidth`` is ``None``, one number, or one number (or ``None``) per point.
+    """
+    if target_halfwidth is None or np.ndim(target_halfwidth) == 0:
+        targets = [target_halfwidth] * n_points
+    else:
+        targets = list(target_halfwidth)
+        if len(targets) != n_points:
+            raise ParameterError(
+                f"target_halfwidth has {len(targets)} values for {n_points} points: give one "
+                "number, or one a point"
+            )
+    checked = [None if t is None else float(check_positive("target_halfwidth", t)) for t in targets]
+    wants = decide or any(t is not None for t in checked)
+    if not wants and (max_paths is not None or max_seconds is not None):
+        raise ParameterError(
+            "max_paths / max_seconds bound a sequential run: give target_halfwidth or decide too"
+        )
+    if max_paths is None:
+        top = paths * DEFAULT_BUDGET_FACTOR if wants else paths
+    else:
+        top = check_int("max_paths", max_paths, lo=paths)
+    seconds = math.inf if max_seconds is None else float(check_positive("max_seconds", max_seconds))
+    return tuple(
+        StoppingRule(
+            target_halfwidth=t, decide=bool(decide), max_paths=int(top), max_seconds=seconds
+        )
+        for t in checked
+    )
+
+
+def schedule(paths: int, max_paths: int) -> list[int]:
+    """The looks: ``paths`` doubled until ``max_paths`` (which is always the last look)."""
+    out = [paths]
+    while out[-1] < max_paths:
+        out.append(min(2 * out[-1], max_paths))
+    return out
+
+
+def _dof(est: GrowthRateEstimate) -> int:
+    return max(1, est.groups - 1)
+
+
+def decision_interval(
+    est: GrowthRateEstimate, looks: int, alpha: float = 0.05
+) -> tuple[float, float]:
+    """The interval a sign verdict is read from: level ``1 - alpha / looks`` (Bonferroni over
+    the planned looks), t quantile on the estimator's degrees of freedom, plus the systematic
+    part of its 95% interval."""
+    q = stats.t.ppf(1.0 - alpha / (2 * looks), _dof(est))
+    half = q * est.stderr + est.systematic
+    return (est.rate - half, est.rate + half)
+
+
+def paths_to_decide(
+    est: GrowthRateEstimate, paths: int, looks: int, alpha: float = 0.05
+) -> float | None:
+    """Paths at which the decision interval would exclude 0 if the rate stayed where it is
+    (``None`` when no number of paths would: a zero rate, or a systematic part wider than it)."""
+    q = stats.t.ppf(1.0 - alpha / (2 * looks), _dof(est))
+    room = abs(est.rate) - est.systematic
+    if room <= 0 or est.stderr <= 0:
+        return None
+    return paths * (q * est.stderr / room) ** 2
+
+
+def stop_reason(
+    est: GrowthRateEstimate, rule: StoppingRule, looks: int, fixed: float = 0.0
+) -> str | None:
+    """Why a point stops at this look (``None``: it goes on while the budget allows; the
+    loop says ``max_paths`` or ``max_seconds`` when it does not).
+
+    ``fixed`` is the part of the interval's systematic term that more paths cannot shrink
+    (the gamma = 0 step bias); the window's drift is re-estimated at every look, since a
+    drift found by chance fades as paths are added.
+    """
+    if not rule.sequential:
+        return "paths"
+    if rule.decide:
+        lo, hi = decision_interval(est, looks, rule.alpha)
+        if lo > 0 or hi < 0:
+            return "decided"
+    if rule.target_halfwidth is not None:
+        if est.half_width <= rule.target_halfwidth:
+            return "target_halfwidth"
+        if fixed >= rule.target_halfwidth:
+            return "systematic"
+    return None

@@ -1,0 +1,261 @@
+"""The moment Lyapunov function ``Lambda(p)`` and the almost-sure exponent, by Monte Carlo.
+
+``Lambda(p) = lim (1/t) log E[Q(t)^(p/2)]`` (``Q`` a squared norm of ``(th, th')``, so this is
+the exponent of ``E|x|^p``) on a grid of real ``p``, and ``lambda = lim (1/2t) E[log Q(t)]``,
+the almost-sure exponent (``Lambda'(0)``).  One renormalised run keeps, per batch of paths,
+``log sum Q^(p/2)`` for every ``p`` (and ``log sum Q^p``, for the effective sample size of each
+weight) and ``sum log Q`` (:class:`sdesim.driver.loops.PowerSums`); each ``Lambda(p)`` is the
+plain estimator's slope of that curve, with its jackknife interval.  Where the weights
+``Q^(p/2)`` are carried by a few paths (large ``|p|``, heavy tails; the same diagnostic as
+``estimator='auto'``), ``Lambda(p)`` comes from the cloning groups with weights
+``Q(t+s)^(p/2) / Q(t)^(p/2)`` instead, extrapolated in the population size like the
+mean-square rate's (docs/estimators.md), with ``max(1, (p/2)^2)`` times the paths
+(:func:`cloning_paths`).  The analytic values beside it (even ``p``, or any
+``p`` at gamma = 0) are :func:`analytic.moments.moment_lyapunov_exponent`'s.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import jax
+import numpy as np
+
+from analytic._validate import ParameterError, check_real
+from sdesim.driver.api import _CloningRun
+from sdesim.driver.config import check_points, make_config
+from sdesim.driver.loops import Meter, PowerSums, run_chunks
+from sdesim.driver.mesh import resolve_devices
+from sdesim.estimators import (
+    GrowthRateEstimate,
+    TailDiagnostics,
+    harmonics,
+    lyapunov_estimate,
+    needs_robust,
+    plain_estimate,
+    window_mask,
+)
+from sdesim.schemes import resolve
+
+__all__ = ["SpectrumResult", "moment_spectrum", "DEFAULT_P", "MAX_ABS_P"]
+
+#: The default grid of p: negative, fractional, the mean square, and two higher even moments.
+DEFAULT_P = (-1.0, -0.5, 0.5, 1.0, 2.0, 4.0, 6.0)
+#: |p| beyond this is refused: the weights Q^(p/2) overflow the ensemble's dynamic range.
+MAX_ABS_P = 12.0
+
+
+@dataclass(frozen=True)
+class SpectrumResult:
+    """``Lambda(p)`` by Monte Carlo (and analytically where it can be), and ``lambda``.
+
+    Attributes
+    ----------
+    p : the moment orders.
+    Lambda_mc, Lambda_mc_ci95 : the Monte Carlo ``Lambda(p)`` [1/time] and 95% intervals.
+    estimators : per ``p``, ``'plain'`` or ``'robust'`` (cloning), and why in ``reasons``.
+    Lambda : the analytic ``Lambda(p)`` (p-th moment hierarchy for even ``p``; ``p / 2`` times
+        Floquet's mean-square rate at gamma = 0), ``None`` where there is none.
+    analytic_method : per ``p``, ``'hierarchy'``, ``'floquet'`` or ``None``.
+    lyapunov, lyapunov_ci95 : the almost-sure exponent and its 95% interval.
+    params : the point; ``paths``, ``t_end``, ``dt``, ``seed`` the ensemble.
+    paths_per_p : the paths each ``Lambda(p)`` used (:func:`cloning_paths`).
+    runtime_s : wall time of the call.
+    """
+
+    p: tuple[float, ...]
+    Lambda_mc: tuple[float, ...]
+    Lambda_mc_ci95: tuple[tuple[float, float], ...]
+    estimators: tuple[str, ...]
+    reasons: tuple[str, ...]
+    Lambda: tuple[float | None, ...]
+    analytic_method: tuple[str | None, ...]
+    lyapunov: float
+    lyapunov_ci95: tuple[float, float]
+    params: dict[str, float]
+    paths: int
+    paths_per_p: tuple[int, ...]
+    t_end: float
+    dt: float
+    seed: int
+    runtime_s: float
+    estimates: tuple[GrowthRateEstimate, ...] = field(repr=False, default=())
+    lyapunov_estimate: GrowthRateEstimate | None = field(repr=False, default=None)
+
+
+def _check_p(p: Any) -> tuple[float, ...]:
+    values = np.atleast_1d(np.asarray(p, dtype=object))
+    if values.size == 0:
+        raise ParameterError("p is empty: give at least one moment order")
+    out = []
+    for v in values:
+        x = float(check_real("p", v, lo=-MAX_ABS_P, hi=MAX_ABS_P))
+        out.append(x)
+    return tuple(out)
+
+
+def cloning_paths(paths: int, p: float) -> int:
+    """Paths of the cloning run of order ``p``: ``max(1, (p/2)^2)`` times ``paths``.
+
+    The weights ``Q^(p/2)`` spread faster with ``|p|``, and the cloning estimate stays biased
+    low until its populations are large enough to follow them; the extrapolation in the
+    population size removes the ``1/M`` part of that bias, not what comes before the ``1/M``
+    regime.  Measured (T = 1000): from 4096 paths ``Lambda(6)`` fell outside its interval at
+    four of seven points, 2-25 % low; ``Lambda(4)`` from 8192 paths was 5 % low at
+    (0.005, 0.35, 0.2, 0.7, 0.2), and held from 16384. The populations therefore grow like
+    the weights' exponent squared.
+    """
+    return int(paths * max(1.0, (0.5 * p) ** 2))
+
+
+def analytic_spectrum(
+    point: tuple[float, float, float, float, float], p: tuple[float, ...]
+) -> tuple[list[float | None], list[str | None]]:
+    """The analytic ``Lambda(p)`` where there is one: the p-th moment hierarchy for even
+    ``p >= 2``, ``0`` at ``p = 0``, and ``p / 2`` times Floquet's mean-square rate at gamma = 0
+    (every path grows like the top Floquet exponent)."""
+    from analytic import floquet_growth_rate
+    from analytic.moments import MAX_MOMENT, moment_lyapunov_exponent
+
+    eta, omega, b, Omega, gamma = point
+    values: list[float | None] = []
+    methods: list[str | None] = []
+    floquet = floquet_growth_rate(eta, omega, b, Omega).growth_rate if gamma == 0.0 else None
+    for q in p:
+        if q == 0.0:
+            values.append(0.0)
+            methods.append("exact")
+        elif floquet is not None:
+            values.append(0.5 * q * float(floquet))
+            methods.append("floquet")
+        elif q >= 2 and q <= MAX_MOMENT and float(q).is_integer() and int(q) % 2 == 0:
+            values.append(float(moment_lyapunov_exponent(int(q), *point).growth_rate))
+            methods.append("hierarchy")
+        else:
+            values.append(None)
+            methods.append(None)
+    return values, methods
+
+
+def moment_spectrum(
+    eta: float,
+    omega: float,
+    b: float,
+    Omega: float,
+    gamma: float,
+    p: Any = DEFAULT_P,
+    *,
+    paths: int = 4096,
+    t_end: float = 1000.0,
+    dt: float = 0.05,
+    scheme: str = "default",
+    noise: str = "auto",
+    estimator: str = "auto",
+    seed: int = 0,
+    window: tuple[float, float] | None = None,
+    progress: bool = True,
+    analytic: bool = True,
+    devices: Any = None,
+) -> SpectrumResult:
+    """Monte Carlo moment Lyapunov function ``Lambda(p)`` of eq. (8) and its almost-sure
+    exponent, with the analytic values beside them.
+
+    Parameters
+    ----------
+    eta, omega, b, Omega, gamma : the point of eq. (8).
+    p : moment orders, real, ``|p| <= 12`` (:data:`DEFAULT_P`).
+    paths, t_end, dt, scheme, noise, seed, window, devices : as :func:`sdesim.simulate`.
+    estimator : ``'auto'`` (plain unless the weights ``Q^(p/2)`` have an effective sample
+        size below 100, then cloning for that ``p``), ``'plain'`` or ``'robust'`` (cloning for
+        every ``p != 0``).
+    analytic : also compute the analytic ``Lambda(p)`` where there is one.
+
+    Returns
+    -------
+    SpectrumResult
+
+    Examples
+    --------
+    >>> r = moment_spectrum(0.005, 0.5, 0.1, 1.0, 0.5, p=(0.0, 2.0), paths=256, t_end=200.0,
+    ...                     progress=False)
+    >>> r.Lambda_mc[0], r.Lambda[0], round(r.Lambda[1], 6)
+    (0.0, 0.0, -0.000171)
+    """
+    started = time.perf_counter()
+    ps = _check_p(p)
+    pts = check_points([(eta, omega, b, Omega, gamma)])
+    cfg = make_config(
+        pts,
+        paths=paths,
+        t_end=t_end,
+        dt=dt,
+        scheme=scheme,
+        noise=noise,
+        estimator=estimator,
+        seed=seed,
+        dtype="float64",
+        save_every=1.0,
+        chunk=8192,
+        replicas=None,
+        theta0=1.0,
+        dtheta0=0.0,
+        window=window,
+        devices=resolve_devices(devices),
+    )
+    sch, law = resolve(scheme, cfg.noise, float(gamma))
+    powers = tuple(0.5 * q for q in ps) + tuple(q for q in ps)
+    meter = Meter()
+    freqs = harmonics(float(Omega), float(gamma))
+    with jax.enable_x64(True):
+        stats, counts = run_chunks(
+            PowerSums(cfg, 1, powers), pts, cfg, sch, law, meter, progress=progress
+        )
+        end = int(np.nonzero(window_mask(cfg.times, cfg.window))[0][-1])
+        k = len(ps)
+        ests, kinds, reasons, paths_of = [], [], [], []
+        for j, q in enumerate(ps):
+            est = plain_estimate(cfg.times, stats[0, :, :, j], counts, cfg.window, freqs)
+            tot = np.logaddexp.reduce(stats[0, :, end, [j, k + j]], axis=1)
+            ess = float(np.exp(2 * tot[0] - tot[1]))
+            use, why = needs_robust(TailDiagnostics(ess, 0.0, cfg.paths))
+            if q != 0.0 and (estimator == "robust" or (estimator == "auto" and use)):
+                used = cloning_paths(cfg.paths, q)
+                run = _CloningRun(cfg.replace(paths=used), 1, power=0.5 * q)
+                est = run.run(pts, sch, law, meter, progress)[0].estimate
+                paths_of.append(used)
+                kinds.append("robust")
+                reasons.append("requested" if estimator == "robust" else f"weights Q^(p/2): {why}")
+            else:
+                paths_of.append(cfg.paths)
+                kinds.append("plain")
+                reasons.append("requested" if estimator == "plain" else why)
+            ests.append(est)
+        lyap = lyapunov_estimate(cfg.times, stats[0, :, :, 2 * k], counts, cfg.window)
+    if analytic:
+        values, methods = analytic_spectrum(tuple(map(float, pts[0])), ps)  # type: ignore[arg-type]
+    else:
+        values, methods = [None] * len(ps), [None] * len(ps)
+    return SpectrumResult(
+        p=ps,
+        Lambda_mc=tuple(float(e.rate) for e in ests),
+        Lambda_mc_ci95=tuple(e.ci95 for e in ests),
+        estimators=tuple(kinds),
+        reasons=tuple(reasons),
+        Lambda=tuple(values),
+        analytic_method=tuple(methods),
+        lyapunov=float(lyap.rate),
+        lyapunov_ci95=lyap.ci95,
+        params=dict(
+            eta=float(eta), omega=float(omega), b=float(b), Omega=float(Omega), gamma=float(gamma)
+        ),
+        paths=cfg.paths,
+        paths_per_p=tuple(paths_of),
+        t_end=cfg.t_end,
+        dt=cfg.dt,
+        seed=cfg.seed,
+        runtime_s=time.perf_counter() - started,
+        estimates=tuple(ests),
+        lyapunov_estimate=lyap,
+    )
