@@ -38,7 +38,7 @@ from analytic.hierarchy import (
     converge,
 )
 
-__all__ = ["pth_moment_matrix", "moment_lyapunov_exponent", "MAX_MOMENT"]
+__all__ = ["pth_moment_matrix", "moment_lyapunov_exponent", "moment_boundary", "MAX_MOMENT"]
 
 #: The largest even p offered (the system grows as p n).
 MAX_MOMENT = 12
@@ -147,3 +147,48 @@ def moment_lyapunov_exponent(
         adaptive=adaptive,
         max_truncation=max_truncation,
     )
+
+
+def _top_real(p, eta, omega, b, Omega, gamma, n) -> float:
+    return _top_mode(p, eta, omega, b, Omega, gamma, n)[0]
+
+
+@single_blas_thread
+def moment_boundary(
+    p: int,
+    eta: float,
+    omegas: np.ndarray,
+    Omega: float,
+    gamma: float,
+    b_range: tuple[float, float] = (0.0, 1.0),
+    truncation: int = DEFAULT_TRUNCATION,
+) -> np.ndarray:
+    """The least ``b`` at which ``Lambda(p)`` turns positive, for each omega (NaN where it stays
+    negative over ``b_range``): the p-th moment stability boundary on the (omega, b) plane.
+
+    ``Lambda(p)`` rises with ``b``; the boundary is found by a scan of 21 points and Brent's
+    method on the first sign change, at a fixed truncation (check it with
+    :func:`moment_lyapunov_exponent` where it matters, as the charts of eq. 21 do).
+    """
+    from scipy.optimize import brentq
+
+    p = _check_p(p)
+    lo, hi = float(b_range[0]), float(b_range[1])
+    grid = np.linspace(lo, hi, 21)
+    out = np.full(len(np.atleast_1d(omegas)), np.nan)
+    for j, w in enumerate(np.atleast_1d(omegas)):
+        w = float(w)
+        vals = [_top_real(p, eta, w, b, Omega, gamma, truncation) for b in grid]
+        for i in range(len(grid) - 1):
+            if vals[i] < 0.0 <= vals[i + 1]:
+                out[j] = brentq(
+                    lambda b, w=w: _top_real(p, eta, w, b, Omega, gamma, truncation),
+                    grid[i],
+                    grid[i + 1],
+                    xtol=1e-5,
+                )
+                break
+            if vals[i] >= 0.0 and i == 0:
+                out[j] = grid[0]
+                break
+    return out

@@ -11,7 +11,6 @@ imported here, it loads matplotlib).  The command line is :mod:`sdesim.cli`.
 """
 
 from sdesim.discrete import scheme_growth_rate, step_matrix
-from sdesim.driver.spectrum import SpectrumResult, moment_spectrum
 from sdesim.driver import (
     MAX_PHASE_STEP,
     EnsembleConfig,
@@ -23,6 +22,7 @@ from sdesim.driver import (
     simulate,
     simulate_batch,
 )
+from sdesim.driver.spectrum import SpectrumResult, moment_spectrum
 from sdesim.estimators import (
     GrowthRateEstimate,
     PopulationLayout,

@@ -131,6 +131,15 @@ def plot_spectrum(r: Any, path: Any) -> Any:
     from sdesim._io import save_figure
 
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    spectrum_panel(r, ax)
+    fig.tight_layout()
+    out = save_figure(fig, path, dpi=150)
+    plt.close(fig)
+    return out
+
+
+def spectrum_panel(r: Any, ax: Any) -> None:
+    """Draw :func:`plot_spectrum`'s panel on ``ax``."""
     p = np.asarray(r.p)
     mc = np.asarray(r.Lambda_mc)
     lo = mc - np.asarray([c[0] for c in r.Lambda_mc_ci95])
@@ -159,7 +168,3 @@ def plot_spectrum(r: Any, path: Any) -> Any:
     ax.set_xlabel("moment order p")
     ax.set_ylabel(r"$\Lambda(p)$ = growth rate of E|x|$^p$ [1/s]")
     ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    out = save_figure(fig, path, dpi=150)
-    plt.close(fig)
-    return out

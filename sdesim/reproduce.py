@@ -49,6 +49,7 @@ class Reproduction:
     fig6: dict[float, list[Any]] = field(default_factory=dict)  # Omega -> [BMin per gamma]
     mc_overlay: dict[str, list[float]] | None = None
     tail: dict[str, Any] | None = None
+    moments: dict[str, Any] | None = None
 
 
 def _publish(rep: Reproduction, name: str, fig: Any, rows: dict[str, list], meta: dict) -> None:
@@ -330,8 +331,8 @@ def figure_monte_carlo(
         bottom.set_xlabel(r"$\omega$ [rad/s]")
         bottom.set_ylabel(r"growth rate of E[Q] [1/s]")
         bottom.set_title(
-            rf"({'cd'[col]}) along b = {b:.3f}: Monte Carlo (95%) against the hierarchy; "
-            "dotted: the transition curve",
+            rf"({'cd'[col]}) along b = {b:.3f}: Monte Carlo (95%) and the hierarchy; "
+            "dotted: the boundary",
             fontsize=8,
         )
         bottom.errorbar([], [], yerr=[], fmt="o", ms=3, color="tab:blue", label="Monte Carlo")
@@ -355,6 +356,129 @@ def figure_monte_carlo(
         rep.mc_overlay = {key: [] for key in keys}
     for key in keys:
         rep.mc_overlay[key] += rows[key]
+
+
+MOMENT_GAMMAS = (0.2, 1.0)
+MOMENT_OMEGAS = np.linspace(0.05, 2.0, 40)
+LYAPUNOV_BS = np.linspace(0.0, 1.0, 21)
+SPECTRUM_POINT = (ETA, 0.5, 0.1, 1.0, 0.5)  # Lambda(2) < 0 < Lambda(4), lambda < 0
+
+
+def almost_sure_boundary(omegas: np.ndarray, bs: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Per omega (rows of ``lam``, shape ``(len(omegas), len(bs))``), the least b where the
+    almost-sure exponent turns positive, interpolated linearly between grid points (NaN where
+    it stays negative)."""
+    out = np.full(len(omegas), np.nan)
+    for j in range(len(omegas)):
+        row = lam[j]
+        up = np.flatnonzero((row[:-1] < 0) & (row[1:] >= 0))
+        if row[0] >= 0:
+            out[j] = bs[0]
+        elif up.size:
+            i = up[0]
+            out[j] = bs[i] + (bs[i + 1] - bs[i]) * (-row[i]) / (row[i + 1] - row[i])
+    return out
+
+
+def figure_moments(
+    rep: Reproduction, *, paths: int = 512, t_end: float = 500.0, progress: bool = False
+) -> None:
+    """Beyond the mean square (docs/moments.md): on the (omega, b) plane for Fig. 4's
+    parameters, the almost-sure boundary (Monte Carlo ``lambda = 0``) and the fourth-moment
+    boundary (p = 4 hierarchy) beside the mean-square one, and ``Lambda(p)`` at one point by
+    both methods (``moments``)."""
+    from analytic.moments import moment_boundary
+    from sdesim.driver.spectrum import lyapunov_batch, moment_spectrum
+    from sdesim.plots import spectrum_panel
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    keys = ("gamma", "omega", "b_mean_square", "b_fourth_moment", "b_almost_sure")
+    rows: dict[str, list[float]] = {k: [] for k in keys}
+    summary = {}
+    for ax, g, tag in zip(axes[:2], MOMENT_GAMMAS, "ab", strict=True):
+        ch = rep.charts.get((1.0, g)) or stability_chart(
+            ETA, 1.0, g, omega_range=OMEGA_RANGE, b_range=B_RANGE
+        )
+        rep.charts[(1.0, g)] = ch
+        w = MOMENT_OMEGAS
+        b2 = np.interp(w, ch.curve.omega, np.where(ch.curve.found, ch.curve.b_crit, np.nan))
+        b4 = moment_boundary(4, ETA, w, 1.0, g, B_RANGE)
+        pts = [(ETA, float(x), float(b), 1.0, g) for x in w for b in LYAPUNOV_BS]
+        lam = np.array(
+            [e.rate for e in lyapunov_batch(pts, paths=paths, t_end=t_end, progress=progress)]
+        )
+        bas = almost_sure_boundary(w, LYAPUNOV_BS, lam.reshape(len(w), len(LYAPUNOV_BS)))
+        top = B_RANGE[1]
+        ax.fill_between(
+            w,
+            np.nan_to_num(b4, nan=top),
+            np.nan_to_num(b2, nan=top),
+            where=np.nan_to_num(b4, nan=top) < np.nan_to_num(b2, nan=top),
+            color="tab:orange",
+            alpha=0.35,
+            lw=0,
+            label="m.s. stable, 4th moment unstable",
+        )
+        ax.fill_between(
+            w,
+            np.nan_to_num(b2, nan=top),
+            np.nan_to_num(bas, nan=top),
+            where=np.nan_to_num(b2, nan=top) < np.nan_to_num(bas, nan=top),
+            color="tab:green",
+            alpha=0.3,
+            lw=0,
+            label="a.s. stable, m.s. unstable",
+        )
+        ax.fill_between(
+            w, np.nan_to_num(bas, nan=top), top, color="0.75", lw=0, label="a.s. unstable"
+        )
+        ax.plot(w, b4, "-", color="tab:orange", lw=1.2, label="p = 4 boundary (hierarchy)")
+        ax.plot(w, b2, "k-", lw=1.2, label="mean-square boundary (eq. 21)")
+        ax.plot(
+            w,
+            bas,
+            "g.-",
+            lw=1.0,
+            ms=3,
+            label=rf"almost-sure boundary (MC $\lambda$ = 0, {paths} paths)",
+        )
+        ax.set_xlim(*OMEGA_RANGE)
+        ax.set_ylim(*B_RANGE)
+        ax.set_xlabel(r"$\omega$ [rad/s]")
+        ax.set_ylabel("b")
+        ax.set_title(rf"({tag}) $\eta$ = {ETA:g}, $\Omega$ = 1, $\gamma$ = {g:g}")
+        # off the curves: below them where the chart is open (small gamma), above otherwise
+        ax.legend(fontsize=6, loc="lower right" if g < 0.5 else "upper right")
+        for k, v in zip(keys, (np.full(len(w), g), w, b2, b4, bas), strict=True):
+            rows[k].extend(np.asarray(v, dtype=float).tolist())
+        ok = np.isfinite(b2) & np.isfinite(b4)
+        summary[g] = {
+            "fourth_below": int(np.sum(b4[ok] < b2[ok] - 1e-3)),
+            "compared": int(ok.sum()),
+            "as_above": int(np.sum(np.isfinite(b2) & (np.nan_to_num(bas, nan=top) > b2 + 0.02))),
+        }
+    spec = moment_spectrum(
+        *SPECTRUM_POINT, p=(-1.0, -0.5, 0.5, 1.0, 2.0, 4.0, 6.0), progress=progress
+    )
+    spectrum_panel(spec, axes[2])
+    axes[2].set_title(
+        r"(c) $\Lambda(p)$ at (0.005, 0.5, 0.1, 1, 0.5): MC and hierarchy", fontsize=9
+    )
+    fig.suptitle(
+        "Beyond the mean square: almost-sure and fourth-moment boundaries, and "
+        r"$\Lambda(p)$"
+    )
+    fig.tight_layout()
+    _publish(
+        rep,
+        "moments",
+        fig,
+        rows,
+        provenance(
+            figure="moments", eta=ETA, Omega=1.0, gammas=MOMENT_GAMMAS, paths=paths, t_end=t_end
+        ),
+    )
+    rep.moments = {"summary": summary, "spectrum": spec}
 
 
 def _tail_effect() -> dict[str, Any]:
@@ -424,6 +548,8 @@ def reproduce(
             say(f"Fig. {n} with the Monte Carlo across its boundaries")
             figure_monte_carlo(n, rep, paths=mc_paths)
         rep.tail = _tail_effect()
+        say("beyond the mean square: the almost-sure and fourth-moment boundaries")
+        figure_moments(rep)
     return rep
 
 
@@ -531,6 +657,8 @@ def claims(rep: Reproduction) -> list[Claim]:
         out.append(mc_overlay_claim(rep.mc_overlay))
     if rep.tail is not None:
         out.append(tail_claim(rep.tail))
+    if rep.moments is not None:
+        out.append(moments_claim(rep.moments))
     out.append(_secondary_resonance())
     out.append(_erratum())
     out.append(_spurious())
@@ -544,6 +672,34 @@ def claims(rep: Reproduction) -> list[Claim]:
         )
     )
     return out
+
+
+def moments_claim(m: dict[str, Any]) -> Claim:
+    """(not in the paper) Mean-square stability is not the whole story: the fourth moment can
+    grow where the second decays, and almost every path can decay where the second grows."""
+    s, spec = m["summary"], m["spectrum"]
+    k2, k4 = spec.p.index(2.0), spec.p.index(4.0)
+    l2, l4 = spec.Lambda[k2], spec.Lambda[k4]
+    lo4, hi4 = spec.Lambda_mc_ci95[k4]
+    heavy = l2 is not None and l4 is not None and l2 < 0 < l4 and lo4 > 0
+    below = sum(v["fourth_below"] for v in s.values())
+    above = sum(v["as_above"] for v in s.values())
+    verdict = (
+        "holds"
+        if heavy and below > 0 and above > 0
+        else ("holds in part" if heavy or below > 0 or above > 0 else "does not hold")
+    )
+    return Claim(
+        "(not in the paper) The mean-square verdict is not the whole stochastic stability.",
+        verdict,
+        f"At {SPECTRUM_POINT} the second moment decays (Lambda(2) = {l2:+.5f}) while the "
+        f"fourth grows (Lambda(4) = {l4:+.5f}; Monte Carlo {spec.Lambda_mc[k4]:+.5f} "
+        f"[{lo4:+.5f}, {hi4:+.5f}]), and almost every path decays (lambda = "
+        f"{spec.lyapunov:+.5f} [{spec.lyapunov_ci95[0]:+.5f}, {spec.lyapunov_ci95[1]:+.5f}]). "
+        f"On the (omega, b) plane (moments.png) the p = 4 boundary lies below the mean-square "
+        f"one at {below} of the omegas compared, and the almost-sure boundary above it at "
+        f"{above}.",
+    )
 
 
 def tail_claim(t: dict[str, Any]) -> Claim:

@@ -39,7 +39,14 @@ from sdesim.estimators import (
 )
 from sdesim.schemes import resolve
 
-__all__ = ["SpectrumResult", "moment_spectrum", "DEFAULT_P", "MAX_ABS_P"]
+__all__ = [
+    "SpectrumResult",
+    "moment_spectrum",
+    "lyapunov_batch",
+    "cloning_paths",
+    "DEFAULT_P",
+    "MAX_ABS_P",
+]
 
 #: The default grid of p: negative, fractional, the mean square, and two higher even moments.
 DEFAULT_P = (-1.0, -0.5, 0.5, 1.0, 2.0, 4.0, 6.0)
@@ -259,3 +266,53 @@ def moment_spectrum(
         estimates=tuple(ests),
         lyapunov_estimate=lyap,
     )
+
+
+def lyapunov_batch(
+    points: Any,
+    *,
+    paths: int = 512,
+    t_end: float = 500.0,
+    dt: float = 0.05,
+    seed: int = 0,
+    progress: bool = True,
+    chunk: int = 2048,
+) -> list[GrowthRateEstimate]:
+    """The almost-sure exponent ``lambda`` at many points of eq. (8), from one program per
+    scheme variant (the points are an array axis, as in :func:`sdesim.simulate_batch`).
+
+    ``points``: ``(eta, omega, b, Omega, gamma)`` rows. Returns one estimate a point, with its
+    jackknife interval (:func:`sdesim.estimators.lyapunov_estimate`).
+    """
+    pts = check_points(points)
+    cfg = make_config(
+        pts,
+        paths=paths,
+        t_end=t_end,
+        dt=dt,
+        scheme="default",
+        noise="auto",
+        estimator="plain",
+        seed=seed,
+        dtype="float64",
+        save_every=1.0,
+        chunk=chunk,
+        replicas=None,
+        theta0=1.0,
+        dtheta0=0.0,
+        window=None,
+        devices=resolve_devices(None),
+    )
+    out: list[Any] = [None] * len(pts)
+    groups: dict[Any, list[int]] = {}
+    for k, pt in enumerate(pts):
+        groups.setdefault(resolve("default", cfg.noise, float(pt[4])), []).append(k)
+    meter = Meter()
+    with jax.enable_x64(True):
+        for (sch, law), idx in groups.items():
+            stats, counts = run_chunks(
+                PowerSums(cfg, len(idx), ()), pts[idx], cfg, sch, law, meter, progress=progress
+            )
+            for j, k in enumerate(idx):
+                out[k] = lyapunov_estimate(cfg.times, stats[j, :, :, 0], counts, cfg.window)
+    return out

@@ -93,6 +93,21 @@ def test_bridge_json(capsys):
         ),
         (["simulate", "--omega", "0.5", "--b", "0.1", "--scheme", "yoshida4"], "gamma = 0 only"),
         (["validate", "--points", "/does/not/exist.csv"], "points file"),
+        (
+            ["simulate", "--omega", "0.5", "--b", "0.1", "--target-halfwidth", "-1e-4"],
+            "--target-halfwidth = -0.0001",
+        ),
+        (
+            ["simulate", "--omega", "0.5", "--b", "0.1", "--decide", "--max-paths", "10"],
+            "--max-paths = 10",
+        ),
+        (
+            ["simulate", "--omega", "0.5", "--b", "0.1", "--max-seconds", "5"],
+            "give --target-halfwidth",
+        ),
+        (["validate", "--max-seconds", "0"], "--max-seconds = 0"),
+        (["spectrum", "--omega", "0.5", "--b", "0.1", "--p", "13"], "p = 13"),
+        (["spectrum", "--omega", "0.5", "--b", "0.1", "--plot", "s.txt"], "--plot = 's.txt'"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(argv, name):
@@ -161,6 +176,48 @@ def test_simulate_json_and_saved_run_reads_back(capsys, tmp_path):
     assert run["meta"]["result"]["growth_rate"] == d["growth_rate"]
     assert plot_run(run, tmp_path / "again.png").stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temporary files left behind
+
+
+def test_simulate_to_a_precision_and_to_a_verdict_json(capsys):
+    base = ["simulate", "--omega", "0.5", "--b", "0.1", "--gamma", "0.1", "--paths", "256"]
+    d = run_json(capsys, *base, "--t-end", "500", "--target-halfwidth", "1e-4", "--json")
+    assert d["stopped_because"] == "target_halfwidth" and d["half_width"] <= 1e-4
+    assert d["paths"] > 256 and d["looks"] > 1 and d["decision"] is None
+    d = run_json(capsys, *base, "--t-end", "200", "--decide", "--json")
+    assert d["stopped_because"] == "decided" and d["decision"]["verdict"] == "unstable"
+    for k in ("level", "interval", "looks_planned", "paths_needed"):
+        assert k in d["decision"]
+
+
+def test_spectrum_json(capsys, tmp_path):
+    png = tmp_path / "s.png"
+    d = run_json(
+        capsys,
+        "spectrum",
+        "--omega",
+        "0.5",
+        "--b",
+        "0.1",
+        "--gamma",
+        "0.5",
+        "--p",
+        "-0.5",
+        "2",
+        "4",
+        "--paths",
+        "512",
+        "--t-end",
+        "200",
+        "--plot",
+        str(png),
+        "--json",
+    )
+    for k in ("p", "Lambda", "Lambda_mc", "Lambda_mc_ci95", "lyapunov", "lyapunov_ci95", "method"):
+        assert k in d
+    assert d["p"] == [-0.5, 2.0, 4.0] and d["Lambda"][0] is None
+    assert d["Lambda"][1] == pytest.approx(-0.000171, abs=1e-6) and d["Lambda"][2] > 0
+    assert len(d["Lambda_mc_ci95"]) == 3 and len(d["lyapunov_ci95"]) == 2
+    assert png.stat().st_size > 1000
 
 
 def test_validate_points_file(capsys, tmp_path):
