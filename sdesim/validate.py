@@ -536,26 +536,24 @@ def plot_validation(checks: Sequence[PointCheck], path: str | Path) -> Path:
     ax1.set_ylabel(r"$\log_{10} E[Q](t)$")
     ax1.set_title("Monte Carlo E[Q] (lines) and the analytic slope (dotted)")
     ax1.legend(fontsize=6, ncol=2, title="point", title_fontsize=7)
+    # z in units of each interval (1.96 (mc - analytic) / half-width), so that points of every
+    # size are read on one scale: inside the 95% interval within +-1.96
+    idx = np.arange(1, len(checks) + 1)
+    z = np.clip([c.z for c in checks], -10, 10)
+    ax2.axhspan(-1.96, 1.96, color="0.9", lw=0)
+    ax2.axhline(3.0, color="0.6", ls=":", lw=0.8)
+    ax2.axhline(-3.0, color="0.6", ls=":", lw=0.8)
     for i, c in enumerate(checks):
-        half = 0.5 * (c.mc_ci95[1] - c.mc_ci95[0])
-        ax2.errorbar(c.analytic_rate, c.mc_rate, yerr=half, fmt="o", ms=4, color=colors[c.verdict])
-        ax2.annotate(
-            str(i + 1),
-            (c.analytic_rate, c.mc_rate),
-            fontsize=7,
-            xytext=(3, 3),
-            textcoords="offset points",
-        )
-    lim = [min(c.analytic_rate for c in checks), max(c.analytic_rate for c in checks)]
-    ax2.plot(lim, lim, "k-", lw=0.6)
-    ax2.axhline(0, color="0.6", lw=0.5)
-    ax2.axvline(0, color="0.6", lw=0.5)
+        ax2.plot(idx[i], z[i], "o", ms=5, color=colors[c.verdict])
     for v, col in colors.items():
         ax2.plot([], [], "o", color=col, label=v)
-    ax2.legend(fontsize=8)
-    ax2.set_xlabel("analytic growth rate (Floquet / hierarchy)")
-    ax2.set_ylabel("Monte Carlo growth rate, 95% interval")
-    ax2.set_title("verdict per point")
+    ax2.legend(fontsize=8, loc="upper right")
+    ax2.set_xticks(idx)
+    ax2.set_xlim(0.5, len(checks) + 0.5)
+    ax2.set_ylim(min(-4.0, float(np.min(z)) - 0.5), max(4.0, float(np.max(z)) + 0.5))
+    ax2.set_xlabel("point")
+    ax2.set_ylabel(r"z = 1.96 (MC $-$ analytic) / half-width")
+    ax2.set_title("z per point (grey: inside the 95% interval)")
     _chart_panel(ax3, checks, colors)
     fig.tight_layout()
     out = save_figure(fig, path, dpi=150)
