@@ -62,6 +62,47 @@ def check_positive(name: str, value: Any, *, allow_zero: bool = False) -> np.nda
     return check_real(name, value, lo=0.0, lo_open=not allow_zero)
 
 
+#: Ranges of eq. (8)'s coefficients the solvers are built for.  By the time-rescaling
+#: invariance (docs/model.md) stability depends only on omega/Omega, b, eta/Omega and
+#: gamma^2/Omega, so the ranges are stated in those: outside them the hierarchy's matrix and
+#: Floquet's period leave floating point's useful range (or take hours), not the physics'.
+OMEGA_RANGE = (1e-4, 1e4)  # Omega itself [rad/s]
+FREQUENCY_RATIO = (1e-4, 1e3)  # omega / Omega
+MAX_DAMPING_RATIO = 1e3  # eta / Omega
+MAX_NOISE_RATIO = 1e4  # gamma^2 / Omega
+MAX_DEPTH = 100.0  # b
+
+
+def check_coefficients(eta: Any, omega: Any, b: Any, Omega: Any, gamma: Any) -> list[np.ndarray]:
+    """The coefficients of eq. (8), checked (finite, signs, and the ranges above), broadcast
+    to one shape, as float arrays ``[eta, omega, b, Omega, gamma]``."""
+    arrs = np.broadcast_arrays(
+        *(
+            check_real(n, v)
+            for n, v in zip(
+                "eta omega b Omega gamma".split(), (eta, omega, b, Omega, gamma), strict=True
+            )
+        )
+    )
+    e, w, bb, big, g = (np.asarray(a, dtype=float) for a in arrs)
+    check_real("Omega", big, lo=OMEGA_RANGE[0], hi=OMEGA_RANGE[1])
+    check_real("eta", e, lo=0.0, hi=MAX_DAMPING_RATIO * float(np.min(big)))
+    lo, hi = FREQUENCY_RATIO
+    if np.any(w <= 0) or np.any(~np.isfinite(w)):
+        check_positive("omega", w)
+    with np.errstate(over="ignore", under="ignore"):  # 1e308 / 0.5 is inf: out of range
+        ratio = w / big
+    if np.any(ratio < lo) or np.any(ratio > hi):
+        k = np.flatnonzero(((ratio < lo) | (ratio > hi)).ravel())[0]
+        raise ParameterError(
+            f"omega = {float(w.ravel()[k]):g} is outside the allowed range for Omega = "
+            f"{float(big.ravel()[k]):g}: omega / Omega must be in [{lo:g}, {hi:g}]"
+        )
+    check_real("b", bb, lo=0.0, hi=MAX_DEPTH)
+    check_real("gamma", g, lo=0.0, hi=float(np.sqrt(MAX_NOISE_RATIO * np.min(big))))
+    return [e, w, bb, big, g]
+
+
 def check_int(name: str, value: Any, *, lo: int = 1, hi: int | None = None) -> int:
     """An integer in ``[lo, hi]``."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):

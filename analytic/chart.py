@@ -10,12 +10,20 @@ confirmed with full eigenvalues.  At gamma = 0 they use the Floquet rate directl
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
 from analytic._blas import single_blas_thread
-from analytic._validate import ParameterError, check_int, check_interval, check_positive
+from analytic._validate import (
+    MAX_DEPTH,
+    ParameterError,
+    check_coefficients,
+    check_int,
+    check_interval,
+    check_positive,
+)
 from analytic.floquet import floquet_growth_rate
 from analytic.hierarchy import (
     DEFAULT_TRUNCATION,
@@ -57,6 +65,21 @@ class CriticalCurve:
     method: str
     b_range: tuple[float, float]
     truncation: int
+
+
+def _scalars(
+    eta: Any, omega: Any, Omega: Any, gamma: Any, omega_name: str = "omega"
+) -> tuple[float, float, float]:
+    """``(eta, Omega, gamma)`` as floats, checked with :func:`check_coefficients` against the
+    omegas the chart will use (their largest sets the upper ratio bound)."""
+    try:
+        e, _, _, big, g = check_coefficients(eta, np.max(omega), 0.0, Omega, gamma)
+    except ParameterError as exc:
+        text = str(exc)
+        if text.startswith("omega = "):
+            text = omega_name + text[len("omega") :]
+        raise ParameterError(text) from None
+    return float(e), float(big), float(g)
 
 
 def _omega_grid(omega_range: tuple[float, float], n: int) -> np.ndarray:
@@ -191,11 +214,9 @@ def critical_b(
     >>> round(float(c.b_crit[0]), 4)                  # the tip 4 eta / Omega of eq. (16)
     0.02
     """
-    eta = float(check_positive("eta", eta, allow_zero=True))
-    Omega = float(check_positive("Omega", Omega))
-    gamma = float(check_positive("gamma", gamma, allow_zero=True))
     w = np.atleast_1d(np.asarray(check_positive("omega", omega), dtype=float))
-    blo, bhi = check_interval("b_range", *b_range, within=(0.0, np.inf))
+    eta, Omega, gamma = _scalars(eta, w, Omega, gamma)
+    blo, bhi = check_interval("b_range", *b_range, within=(0.0, MAX_DEPTH))
     n_scan = check_int("n_scan", n_scan, lo=3)
     method = choose_method(gamma, method)
     if method not in ("hierarchy", "floquet"):
@@ -300,10 +321,8 @@ def b_min(
     >>> round(r.b_min, 4), round(r.omega_at, 3), r.at_edge
     (0.02, 0.5, False)
     """
-    eta = float(check_positive("eta", eta, allow_zero=True))
-    Omega = float(check_positive("Omega", Omega))
-    gamma = float(check_positive("gamma", gamma, allow_zero=True))
     w_range = check_interval("omega_range", *omega_range, within=(0.0, np.inf))
+    eta, Omega, gamma = _scalars(eta, w_range[1], Omega, gamma, "omega_range[1]")
     n_omega = check_int("n_omega", n_omega, lo=3)
     if curve is None:
         # the scan only has to find the neighbourhood of the minimum; the minimum itself is
@@ -445,11 +464,9 @@ def stability_chart(
     -------
     StabilityChart
     """
-    eta = float(check_positive("eta", eta, allow_zero=True))
-    Omega = float(check_positive("Omega", Omega))
-    gamma = float(check_positive("gamma", gamma, allow_zero=True))
     w_range = check_interval("omega_range", *omega_range, within=(0.0, np.inf))
-    b_rng = check_interval("b_range", *b_range, within=(0.0, np.inf))
+    eta, Omega, gamma = _scalars(eta, w_range[1], Omega, gamma, "omega_range[1]")
+    b_rng = check_interval("b_range", *b_range, within=(0.0, MAX_DEPTH))
     gw = check_int("grid[0]", grid[0], lo=2)
     gb = check_int("grid[1]", grid[1], lo=2)
     method = choose_method(gamma, method)

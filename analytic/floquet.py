@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from analytic._blas import single_blas_thread
-from analytic._validate import check_int, check_positive
+from analytic._validate import check_coefficients, check_int
 
 # Steps per forcing period and per natural period for the fixed-step RK4 monodromy.  RK4's
 # relative error per period is ~ (omega h)^4 / 120; at 400 steps per period of the fastest
@@ -126,10 +126,7 @@ def floquet_growth_rate(eta, omega, b, Omega, *, steps: int | None = None) -> Fl
     >>> round(float(floquet_growth_rate(0.005, 0.5, 0.0, 1.0).growth_rate), 6)   # b = 0: -eta
     -0.005
     """
-    check_positive("eta", eta, allow_zero=True)
-    check_positive("omega", omega)
-    check_positive("b", b, allow_zero=True)
-    check_positive("Omega", Omega)
+    check_coefficients(eta, omega, b, Omega, 0.0)
     if steps is not None:
         steps = check_int("steps", steps, lo=8)
     Phi, steps = monodromy(eta, omega, b, Omega, steps)

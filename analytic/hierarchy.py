@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from analytic._blas import single_blas_thread
-from analytic._validate import check_int, check_positive
+from analytic._validate import check_coefficients, check_int
 
 DEFAULT_TRUNCATION = 15
 # An eigenvector with more than this share of its norm in the |k| = n block is taken to live at
@@ -392,11 +392,7 @@ def hierarchy_growth_rate(
     >>> round(r.growth_rate, 6), r.converged, r.truncation
     (0.017616, True, 15)
     """
-    eta = float(check_positive("eta", eta, allow_zero=True))
-    omega = float(check_positive("omega", omega))
-    b = float(check_positive("b", b, allow_zero=True))
-    Omega = float(check_positive("Omega", Omega))
-    gamma = float(check_positive("gamma", gamma, allow_zero=True))
+    eta, omega, b, Omega, gamma = map(float, check_coefficients(eta, omega, b, Omega, gamma))
     n = check_int("truncation", truncation, lo=1, hi=MAX_TRUNCATION)
     max_truncation = check_int("max_truncation", max_truncation, lo=n, hi=MAX_TRUNCATION)
 

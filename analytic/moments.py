@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from analytic._blas import single_blas_thread
-from analytic._validate import ParameterError, check_int, check_positive
+from analytic._validate import ParameterError, check_coefficients, check_int
 from analytic.hierarchy import (
     DEFAULT_TRUNCATION,
     MAX_TRUNCATION,
@@ -133,11 +133,7 @@ def moment_lyapunov_exponent(
     True
     """
     p = _check_p(p)
-    eta = float(check_positive("eta", eta, allow_zero=True))
-    omega = float(check_positive("omega", omega))
-    b = float(check_positive("b", b, allow_zero=True))
-    Omega = float(check_positive("Omega", Omega))
-    gamma = float(check_positive("gamma", gamma, allow_zero=True))
+    eta, omega, b, Omega, gamma = map(float, check_coefficients(eta, omega, b, Omega, gamma))
     hi = MAX_TRUNCATION if p <= 4 else max(20, MAX_TRUNCATION * 4 // p)
     n = check_int("truncation", truncation, lo=1, hi=hi)
     max_truncation = check_int("max_truncation", min(max_truncation, hi), lo=n, hi=hi)

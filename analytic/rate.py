@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from analytic._blas import single_blas_thread
-from analytic._validate import ParameterError, check_choice, check_int, check_positive
+from analytic._validate import ParameterError, check_choice, check_coefficients, check_int
 from analytic.floquet import floquet_growth_rate
 from analytic.hierarchy import DEFAULT_TRUNCATION, MAX_TRUNCATION, hierarchy_growth_rate
 from analytic.perturbation import averaged_growth_rate
@@ -115,12 +115,7 @@ def growth_rate(
     >>> growth_rate(0.005, 0.5, 0.1, 1.0, 0.0).method
     'floquet'
     """
-    arrs = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (eta, omega, b, Omega, gamma)))
-    check_positive("eta", arrs[0], allow_zero=True)
-    check_positive("omega", arrs[1])
-    check_positive("b", arrs[2], allow_zero=True)
-    check_positive("Omega", arrs[3])
-    check_positive("gamma", arrs[4], allow_zero=True)
+    arrs = check_coefficients(eta, omega, b, Omega, gamma)
     truncation = check_int("truncation", truncation, lo=1, hi=MAX_TRUNCATION)
     check_choice("method", method, METHODS)
     g = arrs[4]

@@ -140,12 +140,31 @@ def read_csv(path: str | os.PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
     return {n: data[:, i] for i, n in enumerate(names)}, meta
 
 
+def check_output_path(name: str, path: str | os.PathLike) -> None:
+    """Refuse, before any work, an output file that cannot be written: a directory, or a
+    file in a directory that does not exist or cannot be written to."""
+    from analytic._validate import ParameterError
+
+    p = Path(path)
+    if str(path) == "" or p.is_dir():
+        raise ParameterError(f"{name} = {str(path)!r} is a directory: give a file name")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError(
+            f"{name} = {str(path)!r}: its directory {str(parent)!r} does not exist"
+        )
+    if not os.access(parent, os.W_OK):
+        raise ParameterError(f"{name} = {str(path)!r}: its directory cannot be written to")
+
+
 def check_figure_path(name: str, path: str | os.PathLike) -> None:
-    """Refuse, before any work, a figure file whose suffix matplotlib cannot write."""
+    """Refuse, before any work, a figure file whose suffix matplotlib cannot write (or that
+    :func:`check_output_path` refuses)."""
     from matplotlib.backend_bases import FigureCanvasBase
 
     from analytic._validate import ParameterError
 
+    check_output_path(name, path)
     formats = sorted(FigureCanvasBase.get_supported_filetypes())
     fmt = Path(path).suffix.lstrip(".").lower() or "png"
     if fmt not in formats:

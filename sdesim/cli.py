@@ -265,6 +265,9 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
     from sdesim import simulate
     from sdesim.runs import plot_run, save_run
 
+    # eq. (8) is the same under b -> -b (psi -> psi + pi): the analytic rate of |b|, checked
+    # before the ensemble runs
+    ref = growth_rate(a.eta, a.omega, abs(a.b), a.Omega, a.gamma)
     r = simulate(
         a.eta,
         a.omega,
@@ -288,7 +291,6 @@ def _cmd_simulate(a: argparse.Namespace) -> dict[str, Any]:
         max_seconds=a.max_seconds,
     )
     out = _run_summary(r)
-    ref = growth_rate(a.eta, a.omega, a.b, a.Omega, a.gamma)
     out["analytic"] = {
         "growth_rate": ref.growth_rate,
         "method": ref.method,
@@ -533,12 +535,19 @@ def _one_cpu_device_per_core() -> None:
 
 def _check_figures(a: argparse.Namespace) -> None:
     """Every figure flag's file, checked before the work it would end."""
-    from sdesim._io import check_figure_path
+    from sdesim._io import check_figure_path, check_output_path
 
     flags = {"plot": "--plot", **({"out": "--out"} if a.command == "chart" else {})}
     for attr, flag in flags.items():
         if getattr(a, attr, None) is not None:
             check_figure_path(flag, getattr(a, attr))
+    # the other files a command writes
+    others = {"data": "--data", "report": "--report"}
+    if a.command == "simulate":
+        others["out"] = "--out"
+    for attr, flag in others.items():
+        if getattr(a, attr, None) is not None:
+            check_output_path(flag, getattr(a, attr))
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -187,6 +187,15 @@ class _CloningRun:
         return out
 
 
+def _can_clone(cfg: EnsembleConfig) -> bool:
+    """Whether the paths can make the cloning groups (``auto`` keeps the plain estimate else)."""
+    try:
+        cfg.layout  # noqa: B018
+    except ParameterError:
+        return False
+    return True
+
+
 def _step_bias(pts, cfg, sch, meter) -> np.ndarray:
     """gamma = 0: the fourth-order step's own bias, to be added to each interval.
 
@@ -308,6 +317,8 @@ def _estimate(pts, cfg, sch, law, meter, progress, rules, clock) -> list[_PointE
                 if cfg.estimator == "auto" and f.diagnostics is not None
                 else (False, "requested")
             )
+            if use and not _can_clone(cfg):
+                use, why[p] = False, why[p] + "; too few paths for the cloning groups: plain kept"
             if use:
                 cloned[p] = (_widen(f.estimate, float(bias[p])), f.diagnostics, why[p])
             else:

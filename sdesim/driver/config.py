@@ -20,6 +20,7 @@ import numpy as np
 from analytic._validate import (
     ParameterError,
     check_choice,
+    check_coefficients,
     check_int,
     check_positive,
     check_real,
@@ -152,6 +153,9 @@ def check_points(points: Any) -> np.ndarray:
             arr[:, j] = check_real(label, col)
         else:
             arr[:, j] = check_positive(label, col, allow_zero=True)
+    # the solvers' ranges (analytic._validate): b's sign is a phase shift of pi, so |b| is checked
+    cols = [arr[:, k] if len(arr) > 1 else float(arr[0, k]) for k in range(5)]
+    check_coefficients(cols[0], cols[1], np.abs(cols[2]), cols[3], cols[4])
     return arr
 
 
@@ -184,6 +188,11 @@ def _grid(points: np.ndarray, t_end: Any, dt: Any, save_every: Any) -> tuple[flo
         raise ParameterError(
             f"dt = {dt:g} is too coarse to resolve max(omega, Omega) = {fastest:g}: must be "
             f"<= {limit:g} (max(omega, Omega) dt <= {MAX_PHASE_STEP:g})"
+        )
+    if t_end / dt > MAX_PATH_STEPS:  # before any count is formed (1e-308 steps overflow)
+        raise ParameterError(
+            f"dt = {dt:g} with t_end = {t_end:g} asks for {t_end / dt:.3g} steps a path, more "
+            f"than the {MAX_PATH_STEPS:.0e} path-steps a run may take: raise dt or lower t_end"
         )
     save_every = float(check_real("save_every", save_every, lo=dt, hi=t_end))
     steps = max(1, round(save_every / dt))
@@ -239,7 +248,7 @@ def make_config(
         window=None if window is None else (float(window[0]), float(window[1])),
         devices=devices,
     )
-    if cfg.estimator != "plain":
+    if cfg.estimator == "robust":
         cfg.layout  # noqa: B018 - raises when the paths cannot make the cloning groups
     check_feasible(cfg, points.shape[0])  # first: the window's check builds the save grid
     if homogeneous:

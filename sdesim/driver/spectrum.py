@@ -24,7 +24,7 @@ import jax
 import numpy as np
 
 from analytic._validate import ParameterError, check_real
-from sdesim.driver.api import _CloningRun
+from sdesim.driver.api import _can_clone, _CloningRun
 from sdesim.driver.config import check_points, make_config
 from sdesim.driver.loops import Meter, PowerSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
@@ -227,6 +227,8 @@ def moment_spectrum(
             tot = np.logaddexp.reduce(stats[0, :, end, [j, k + j]], axis=1)
             ess = float(np.exp(2 * tot[0] - tot[1]))
             use, why = needs_robust(TailDiagnostics(ess, 0.0, cfg.paths))
+            if use and estimator == "auto" and not _can_clone(cfg):
+                use, why = False, why + "; too few paths for the cloning groups: plain kept"
             if q != 0.0 and (estimator == "robust" or (estimator == "auto" and use)):
                 used = cloning_paths(cfg.paths, q)
                 run = _CloningRun(cfg.replace(paths=used), 1, power=0.5 * q)
