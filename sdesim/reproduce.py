@@ -20,10 +20,10 @@ from analytic import (
     b_min,
     critical_b,
     floquet_growth_rate,
-    hierarchy_growth_rate,
     spectral_abscissa,
     stability_chart,
 )
+from sdesim import claims as C
 from sdesim._io import provenance, save_figure, write_atomic, write_csv
 from sdesim.plots import plot_chart, plt
 
@@ -554,11 +554,7 @@ def reproduce(
 
 
 # -- the paper's claims, measured -----------------------------------------------------------
-@dataclass(frozen=True)
-class Claim:
-    claim: str
-    verdict: str
-    evidence: str
+from sdesim.claims import Claim  # noqa: E402  (the judges live in sdesim.claims)
 
 
 def claims(rep: Reproduction) -> list[Claim]:
@@ -659,9 +655,22 @@ def claims(rep: Reproduction) -> list[Claim]:
         out.append(tail_claim(rep.tail))
     if rep.moments is not None:
         out.append(moments_claim(rep.moments))
+    if rep.fig6:
+        for Omega, res in rep.fig6.items():
+            b_of = [float(r.b_min) if r.b_min is not None else np.nan for r in res]
+            edge = [bool(r.at_edge) for r in res]
+            at = [float(r.omega_at) if r.omega_at is not None else np.nan for r in res]
+            out.append(C.bmin_falls_beyond_one(Omega, FIG6_GAMMAS, b_of, edge))
+            out.append(C.worst_case_drift(Omega, FIG6_GAMMAS, at, edge))
+    if (1.0, CHART_GAMMAS[0]) in rep.charts:
+        # the tongues whose tips lie inside the chart's window (omega < 2 at Omega = 1)
+        inside = tuple(k / 2 for k in range(1, 8) if k / 2 < 0.95 * OMEGA_RANGE[1])
+        minima = _curve_minima(rep.charts[(1.0, CHART_GAMMAS[0])])
+        out.append(C.tongue_positions(minima, inside))
     out.append(_secondary_resonance())
+    out.append(_eq16_precision())
     out.append(_erratum())
-    out.append(_spurious())
+    out.append(_truncation())
     out.append(
         Claim(
             "Omega is given in 'Hz'.",
@@ -782,13 +791,54 @@ def _secondary_resonance() -> Claim:
     # order sqrt(eta/Omega), not b of order eta
     r = b_min(ETA, 1.0, 0.0, omega_range=(0.8, 1.1), b_range=(0.0, 1.0), n_omega=61)
     small = float(floquet_growth_rate(ETA, 1.0, 0.05, 1.0).growth_rate)
-    return Claim(
-        "No secondary resonance at omega = Omega for small b when gamma = 0 (eq. 17).",
-        "holds for small b",
-        f"Floquet: growth rate {small:+.5f} at omega = Omega, b = 0.05; the second tongue "
-        f"opens only from b = {r.b_min:.4f} (at omega = {r.omega_at:.4f}), against "
-        f"4 eta/Omega = {4 * ETA:.3f} for the principal one.",
+    second = float("nan") if r.b_min is None else float(r.b_min)
+    at = float("nan") if r.omega_at is None else float(r.omega_at)
+    return C.secondary_resonance(small, 0.05, second, at, 4 * ETA / 1.0)
+
+
+def _curve_minima(chart: Any) -> list[float]:
+    """omega / Omega of the transition curve's local minima (its tongues' tips)."""
+    w, b = np.asarray(chart.curve.omega), np.asarray(chart.curve.b_crit, dtype=float)
+    b = np.where(np.isfinite(b), b, np.inf)
+    k = np.flatnonzero((b[1:-1] < b[:-2]) & (b[1:-1] <= b[2:])) + 1
+    return [float(w[i] / chart.Omega) for i in k]
+
+
+EQ16_DEPTHS = (0.05, 0.1, 0.2, 0.3)
+
+
+def _eq16_precision() -> Claim:
+    """Eq. (16)'s tongue edges against Floquet's (root-found), as a share of the tongue's
+    width, at the depths :data:`EQ16_DEPTHS` (Omega = 1, gamma = 0)."""
+    from scipy.optimize import brentq
+
+    from analytic import transition_curves
+
+    def rate(w: float, b: float) -> float:
+        return float(floquet_growth_rate(ETA, w, b, 1.0).growth_rate)
+
+    errors = []
+    for b in EQ16_DEPTHS:
+        tc = transition_curves(ETA, b, 1.0)
+        lo16, hi16 = float(tc.omega_lower), float(tc.omega_upper)
+        span = hi16 - lo16
+        lo = brentq(rate, lo16 - span, 0.5, args=(b,), xtol=1e-10)
+        hi = brentq(rate, 0.5, hi16 + span, args=(b,), xtol=1e-10)
+        errors.append(max(abs(lo16 - lo), abs(hi16 - hi)) / (hi - lo))
+    return C.eq16_precision(EQ16_DEPTHS, errors)
+
+
+def _truncation() -> Claim:
+    """n = 15 against n = 60: at gamma = 0 (a point with an edge mode) and on a grid with
+    gamma > 0 (raw spectral abscissae, vectorised)."""
+    raw = float(spectral_abscissa(ETA, 1.5, 0.8, 1.0, 0.0, 15))
+    raw60 = float(spectral_abscissa(ETA, 1.5, 0.8, 1.0, 0.0, 60))
+    fl = float(floquet_growth_rate(ETA, 1.5, 0.8, 1.0).growth_rate)
+    W, B, G = np.meshgrid(
+        [0.3, 0.5, 0.8, 1.2, 1.8], [0.2, 0.5, 0.9], [0.1, 0.5, 1.0, 2.0], indexing="ij"
     )
+    d = np.abs(spectral_abscissa(ETA, W, B, 1.0, G, 15) - spectral_abscissa(ETA, W, B, 1.0, G, 60))
+    return C.hierarchy_truncation((raw, raw60, fl), float(d.max()), int(d.size), 1e-6)
 
 
 def _erratum() -> Claim:
@@ -801,21 +851,6 @@ def _erratum() -> Claim:
         f"Dividing eq. (5) by J gives the forcing amplitude above. For the Millennium example "
         f"(sdesim/examples/millennium_central.toml) the printed formula would give eps3 = {m.eps1:.4g} rad/s^2 against the "
         f"derived {m.eps3:.4g} rad/s^2 ({m.eps1 / m.eps3:.0f} times too large).",
-    )
-
-
-def _spurious() -> Claim:
-    raw = float(spectral_abscissa(ETA, 1.5, 0.8, 1.0, 0.0, 15))
-    raw60 = float(spectral_abscissa(ETA, 1.5, 0.8, 1.0, 0.0, 60))
-    fl = float(floquet_growth_rate(ETA, 1.5, 0.8, 1.0).growth_rate)
-    h = hierarchy_growth_rate(ETA, 1.5, 0.8, 1.0, 0.0)
-    return Claim(
-        "(not in the paper) The truncated hierarchy can be trusted at n = 15.",
-        "not at gamma = 0: it holds spurious modes there",
-        f"At (eta, omega, b, Omega) = (0.005, 1.5, 0.8, 1.0), gamma = 0, the n = 15 matrix's "
-        f"largest real part is {raw:+.4f} (n = 60: {raw60:+.4f}) while Floquet gives {fl:+.4f}: "
-        f"an eigenvector at the truncation edge. The checked hierarchy sets it aside and "
-        f"reports {h.growth_rate:+.4f}.",
     )
 
 
