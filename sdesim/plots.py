@@ -10,18 +10,49 @@ matplotlib.use("Agg")  # files only: the tool runs headless on servers and in CI
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+#: The averaging boundary is drawn up to this gamma: within 3 % of the hierarchy there (0.2 %
+#: for gamma <= 0.5), 20-25 % off at gamma = 1.5-2 (docs/hierarchy.md).
+AVERAGING_MAX_GAMMA = 1.0
+
+
+def _curve_to_top(w: np.ndarray, b: np.ndarray, top: float) -> tuple[np.ndarray, np.ndarray]:
+    """The transition curve with each branch carried to the window's top ``b = top``: where the
+    curve leaves the window between two omegas, the crossing is put in by linear extrapolation
+    of the branch's last two points (clipped to that omega interval)."""
+    found = np.isfinite(b)
+    ws, bs = [], []
+    for k in range(len(w)):
+        if found[k] and k > 0 and not found[k - 1] and k + 1 < len(w) and found[k + 1]:
+            slope = (b[k + 1] - b[k]) / (w[k + 1] - w[k])
+            x = w[k] + (top - b[k]) / slope if slope != 0 else w[k - 1]
+            ws.append(float(np.clip(x, w[k - 1], w[k])))
+            bs.append(top)
+        ws.append(float(w[k]))
+        bs.append(float(b[k]))
+        if found[k] and k + 1 < len(w) and not found[k + 1] and k > 0 and found[k - 1]:
+            slope = (b[k] - b[k - 1]) / (w[k] - w[k - 1])
+            x = w[k] + (top - b[k]) / slope if slope != 0 else w[k + 1]
+            ws.append(float(np.clip(x, w[k], w[k + 1])))
+            bs.append(top)
+    return np.asarray(ws), np.asarray(bs)
+
 
 def plot_chart(chart: Any, ax: Any = None, *, title: str | None = None, legend: bool = True) -> Any:
-    """Draw a :class:`~analytic.chart.StabilityChart`: unstable region shaded, the transition
-    curve found by root-finding, eq. (16) and the averaging boundary overlaid, b_min marked."""
+    """Draw a :class:`~analytic.chart.StabilityChart`: the unstable region shaded above the
+    transition curve found by root-finding (``fill_between`` on the curve itself, carried to the
+    window's top), eq. (16) and, where it is valid, the averaging boundary overlaid, b_min
+    marked and labelled."""
     if ax is None:
         _, ax = plt.subplots(figsize=(5.0, 4.0))
-    W, B = np.meshgrid(chart.grid_omega, chart.grid_b, indexing="ij")
-    ax.contourf(W, B, chart.unstable.astype(float), levels=[0.5, 1.5], colors=["0.8"])
     c = chart.curve
+    top = float(chart.grid_b[-1])
+    b = np.where(c.found, np.asarray(c.b_crit, dtype=float), np.nan)
+    w, bb = _curve_to_top(np.asarray(c.omega, dtype=float), b, top)
+    inside = np.isfinite(bb)
+    ax.fill_between(w, np.where(inside, bb, top), top, where=inside, color="0.8", lw=0)
     ax.plot(
-        c.omega,
-        c.b_crit,
+        w,
+        bb,
         "k-",
         lw=1.2,
         label=f"{c.method} (n = {c.truncation})" if c.method == "hierarchy" else "Floquet",
@@ -29,7 +60,7 @@ def plot_chart(chart: Any, ax: Any = None, *, title: str | None = None, legend: 
     tc = chart.eq16
     ax.plot(tc.omega_lower, tc.b, "r--", lw=0.9, label="eq. (16), $\\gamma$ = 0")
     ax.plot(tc.omega_upper, tc.b, "r--", lw=0.9)
-    if chart.gamma > 0:
+    if 0 < chart.gamma <= AVERAGING_MAX_GAMMA:
         # first-order averaging only holds near the principal resonance omega = Omega/2
         near = np.abs(chart.grid_omega - 0.5 * chart.Omega) <= 0.25 * chart.Omega
         ax.plot(
@@ -47,12 +78,25 @@ def plot_chart(chart: Any, ax: Any = None, *, title: str | None = None, legend: 
             "o",
             mfc="none",
             mec="k",
-            label=f"$b_{{min}}$ = {bm.b_min:.4f}" + (" (edge)" if bm.at_edge else ""),
+            clip_on=False,
+            zorder=4,
+            label="$b_{min}$",
+        )
+        right = bm.omega_at > chart.grid_omega[0] + 0.7 * (
+            chart.grid_omega[-1] - chart.grid_omega[0]
+        )
+        ax.annotate(
+            f"$b_{{min}}$ = {bm.b_min:.4f}" + (" (edge)" if bm.at_edge else ""),
+            (bm.omega_at, bm.b_min),
+            xytext=(-6 if right else 6, 5 if bm.b_min < 0.15 * top else -11),
+            textcoords="offset points",
+            ha="right" if right else "left",
+            fontsize=7,
         )
     ax.set_xlim(chart.grid_omega[0], chart.grid_omega[-1])
-    ax.set_ylim(chart.grid_b[0], chart.grid_b[-1])
-    ax.set_xlabel(r"$\omega$")
-    ax.set_ylabel(r"$b$")
+    ax.set_ylim(chart.grid_b[0], top)
+    ax.set_xlabel(r"$\omega$ [rad/s]")
+    ax.set_ylabel(r"$b$ (depth of the parametric term)")
     ax.set_title(
         title
         if title is not None

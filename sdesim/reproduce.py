@@ -25,7 +25,7 @@ from analytic import (
 )
 from sdesim import claims as C
 from sdesim._io import provenance, save_figure, write_atomic, write_csv
-from sdesim.plots import plot_chart, plt
+from sdesim.plots import _curve_to_top, plot_chart, plt
 
 ETA = 0.005
 FIG2_ETAS = (0.005, 0.01, 0.02)
@@ -34,6 +34,8 @@ CHART_GAMMAS = (0.1, 0.2, 0.5, 1.0, 1.5, 2.0)
 CHART_OMEGAS = {3: 0.7, 4: 1.0, 5: 1.2}
 FIG6_GAMMAS = tuple(np.round(np.arange(0.1, 2.0001, 0.1), 2).tolist())
 OMEGA_RANGE = (0.0, 2.0)
+#: Fig. 6 (b): a window wide enough that b_min's fall with gamma is seen away from its edge.
+WIDE_OMEGA_RANGE = (0.0, 4.0)
 B_RANGE = (0.0, 1.0)
 PANELS = "abcdef"
 
@@ -47,6 +49,7 @@ class Reproduction:
     charts: dict[tuple[float, float], Any] = field(default_factory=dict)  # (Omega, gamma) -> chart
     fig2: dict[tuple[float, float], Any] = field(default_factory=dict)  # (gamma, eta) -> curve
     fig6: dict[float, list[Any]] = field(default_factory=dict)  # Omega -> [BMin per gamma]
+    fig6_wide: dict[float, list[Any]] = field(default_factory=dict)  # the same on [0, 4]
     mc_overlay: dict[str, list[float]] | None = None
     tail: dict[str, Any] | None = None
     moments: dict[str, Any] | None = None
@@ -77,6 +80,8 @@ def _task(key: tuple) -> Any:
         return stability_chart(ETA, a, g, omega_range=OMEGA_RANGE, b_range=B_RANGE)
     if kind == "bmin":  # Fig. 6: a = Omega
         return b_min(ETA, a, g, omega_range=OMEGA_RANGE, b_range=B_RANGE)
+    if kind == "bmin_wide":  # Fig. 6 (b): the same on omega in [0, 4]
+        return b_min(ETA, a, g, omega_range=WIDE_OMEGA_RANGE, b_range=B_RANGE, n_omega=161)
     raise ValueError(kind)
 
 
@@ -84,7 +89,12 @@ def _tasks(number: int) -> list[tuple]:
     if number == 2:
         return [("curve", e, g) for g in FIG2_GAMMAS for e in FIG2_ETAS]
     if number == 6:
-        return [("bmin", om, g) for om in CHART_OMEGAS.values() for g in FIG6_GAMMAS]
+        return [
+            (kind, om, g)
+            for kind in ("bmin", "bmin_wide")
+            for om in CHART_OMEGAS.values()
+            for g in FIG6_GAMMAS
+        ]
     return [("chart", CHART_OMEGAS[number], g) for g in CHART_GAMMAS]
 
 
@@ -117,7 +127,9 @@ def figure2(rep: Reproduction, results: dict[tuple, Any]) -> None:
         for eta, style in zip(FIG2_ETAS, ("k-", "b--", "r-."), strict=True):
             c = results[("curve", eta, g)]
             rep.fig2[(g, eta)] = c
-            ax.plot(c.omega, c.b_crit, style, lw=1.1, label=rf"$\eta$ = {eta:g}")
+            bc = np.where(c.found, np.asarray(c.b_crit, dtype=float), np.nan)
+            wt, bt = _curve_to_top(np.asarray(c.omega, dtype=float), bc, B_RANGE[1])
+            ax.plot(wt, bt, style, lw=1.1, label=rf"$\eta$ = {eta:g}")
             for k, v in (("gamma", g), ("eta", eta)):
                 rows[k].extend([v] * len(w))
             rows["omega"].extend(c.omega)
@@ -126,13 +138,17 @@ def figure2(rep: Reproduction, results: dict[tuple, Any]) -> None:
         ax.set_title(rf"({tag}) $\gamma$ = {g:g}")
         ax.set_xlim(0, 2)
         ax.set_ylim(0, 1)
-        ax.legend(fontsize=7, loc="upper right")
     for ax in axes[-1]:
-        ax.set_xlabel(r"$\omega$")
+        ax.set_xlabel(r"$\omega$ [rad/s]")
     for ax in axes[:, 0]:
-        ax.set_ylabel(r"$b$")
-    fig.suptitle(r"Fig. 2: influence of $\eta$ on the transition curves, $\Omega$ = 1.0")
-    fig.tight_layout()
+        ax.set_ylabel(r"$b$ (depth of the parametric term)")
+    fig.suptitle(
+        r"Fig. 2: influence of $\eta$ [1/s] on the transition curves, $\Omega$ = 1.0 rad/s "
+        "(unstable above each curve)"
+    )
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
     _publish(
         rep,
         "fig2",
@@ -157,7 +173,7 @@ def figure_charts(number: int, rep: Reproduction, results: dict[tuple, Any]) -> 
     for ax, g, tag in zip(axes.flat, CHART_GAMMAS, PANELS, strict=True):
         ch = results[("chart", Omega, g)]
         rep.charts[(Omega, g)] = ch
-        plot_chart(ch, ax, title=rf"({tag}) $\gamma$ = {g:g}", legend=(tag == "a"))
+        plot_chart(ch, ax, title=rf"({tag}) $\gamma$ = {g:g}", legend=False)
         rows["gamma"].extend([g] * len(ch.curve.omega))
         rows["omega"].extend(ch.curve.omega)
         rows["b_crit"].extend(ch.curve.b_crit)
@@ -166,7 +182,16 @@ def figure_charts(number: int, rep: Reproduction, results: dict[tuple, Any]) -> 
         rf"Fig. {number}: mean-square stability charts, $\eta$ = {ETA:g}, $\Omega$ = {Omega:g} "
         "(the paper's 'Hz', used as rad/s)"
     )
-    fig.tight_layout()
+    for ax in axes[:-1].flat:  # shared axes: label the outer ones only
+        ax.set_xlabel("")
+    for ax in axes[:, 1:].flat:
+        ax.set_ylabel("")
+    # one legend for the six panels, below them: off the data
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    handles.append(plt.Rectangle((0, 0), 1, 1, color="0.8"))
+    labels.append("mean-square unstable")
+    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
     _publish(
         rep,
         f"fig{number}",
@@ -184,35 +209,61 @@ def figure_charts(number: int, rep: Reproduction, results: dict[tuple, Any]) -> 
 
 
 def figure6(rep: Reproduction, results: dict[tuple, Any]) -> None:
-    """Fig. 6: b_min against gamma for Omega = 0.7, 1.0, 1.2, with where it sits."""
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    """Fig. 6: b_min against gamma for Omega = 0.7, 1.0, 1.2, with where it sits: (a) on the
+    paper's window omega in [0, 2], (b) on omega in [0, 4] (chosen here), where the least b
+    leaves the window's edge."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     rows: dict[str, list[float]] = {
-        k: [] for k in ("Omega", "gamma", "b_min", "omega_at", "at_edge")
+        k: [] for k in ("window_max", "Omega", "gamma", "b_min", "omega_at", "at_edge")
     }
-    for Omega, style in zip(CHART_OMEGAS.values(), ("ko-", "bs-", "r^-"), strict=True):
-        res = [results[("bmin", Omega, g)] for g in FIG6_GAMMAS]
-        rep.fig6[Omega] = res
-        bm = np.array([r.b_min if r.b_min is not None else np.nan for r in res])
-        edge = np.array([r.at_edge for r in res])
-        ax.plot(FIG6_GAMMAS, bm, style, ms=4, lw=1, label=rf"$\Omega$ = {Omega:g}")
-        ax.plot(np.array(FIG6_GAMMAS)[edge], bm[edge], "o", ms=9, mfc="none", mec="0.4")
-        rows["Omega"].extend([Omega] * len(res))
-        rows["gamma"].extend(FIG6_GAMMAS)
-        rows["b_min"].extend(bm)
-        rows["omega_at"].extend([r.omega_at if r.omega_at is not None else np.nan for r in res])
-        rows["at_edge"].extend(edge)
-    ax.plot([], [], "o", ms=9, mfc="none", mec="0.4", label="at the window's edge $\\omega$ = 2")
-    ax.set_xlabel(r"$\gamma$")
-    ax.set_ylabel(r"$b_{min}$")
-    ax.set_title(r"Fig. 6: $b_{min}$ against $\gamma$ ($\eta$ = 0.005, $\omega \in [0, 2]$)")
-    ax.legend(fontsize=8)
+    for ax, kind, window, tag in zip(
+        axes, ("bmin", "bmin_wide"), (OMEGA_RANGE, WIDE_OMEGA_RANGE), "ab", strict=True
+    ):
+        for Omega, style in zip(CHART_OMEGAS.values(), ("ko-", "bs-", "r^-"), strict=True):
+            res = [results[(kind, Omega, g)] for g in FIG6_GAMMAS]
+            (rep.fig6 if kind == "bmin" else rep.fig6_wide)[Omega] = res
+            bm = np.array([r.b_min if r.b_min is not None else np.nan for r in res])
+            edge = np.array([r.at_edge for r in res])
+            ax.plot(FIG6_GAMMAS, bm, style, ms=4, lw=1, label=rf"$\Omega$ = {Omega:g} rad/s")
+            ax.plot(np.array(FIG6_GAMMAS)[edge], bm[edge], "o", ms=9, mfc="none", mec="0.4")
+            rows["window_max"].extend([window[1]] * len(res))
+            rows["Omega"].extend([Omega] * len(res))
+            rows["gamma"].extend(FIG6_GAMMAS)
+            rows["b_min"].extend(bm)
+            rows["omega_at"].extend([r.omega_at if r.omega_at is not None else np.nan for r in res])
+            rows["at_edge"].extend(edge)
+        ax.plot(
+            [],
+            [],
+            "o",
+            ms=9,
+            mfc="none",
+            mec="0.4",
+            label=f"at the window's edge $\\omega$ = {window[1]:g}",
+        )
+        ax.set_xlabel(r"$\gamma$ [1/$\sqrt{s}$]")
+        ax.set_title(
+            rf"({tag}) $\omega \in$ [0, {window[1]:g}] rad/s"
+            + (" (the paper's window)" if kind == "bmin" else " (wider, chosen here)"),
+            fontsize=10,
+        )
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0].set_ylabel(r"$b_{min}$")
+    fig.suptitle(r"Fig. 6: $b_{min}$ against $\gamma$ ($\eta$ = 0.005 1/s)")
     fig.tight_layout()
     _publish(
         rep,
         "fig6",
         fig,
         rows,
-        provenance(figure=6, eta=ETA, gammas=FIG6_GAMMAS, omega_range=OMEGA_RANGE, b_range=B_RANGE),
+        provenance(
+            figure=6,
+            eta=ETA,
+            gammas=FIG6_GAMMAS,
+            omega_range=OMEGA_RANGE,
+            wide_omega_range=WIDE_OMEGA_RANGE,
+            b_range=B_RANGE,
+        ),
     )
 
 
@@ -662,6 +713,17 @@ def claims(rep: Reproduction) -> list[Claim]:
             at = [float(r.omega_at) if r.omega_at is not None else np.nan for r in res]
             out.append(C.bmin_falls_beyond_one(Omega, FIG6_GAMMAS, b_of, edge))
             out.append(C.worst_case_drift(Omega, FIG6_GAMMAS, at, edge))
+        for Omega, res in rep.fig6_wide.items():
+            b_of = [float(r.b_min) if r.b_min is not None else np.nan for r in res]
+            edge = [bool(r.at_edge) for r in res]
+            c = C.bmin_falls_beyond_one(Omega, FIG6_GAMMAS, b_of, edge)
+            out.append(
+                C.Claim(
+                    c.claim.replace("(Fig. 6)", "(Fig. 6 (b), omega in [0, 4])"),
+                    c.verdict,
+                    c.evidence,
+                )
+            )
     if (1.0, CHART_GAMMAS[0]) in rep.charts:
         # the tongues whose tips lie inside the chart's window (omega < 2 at Omega = 1)
         inside = tuple(k / 2 for k in range(1, 8) if k / 2 < 0.95 * OMEGA_RANGE[1])
