@@ -25,7 +25,9 @@ from sdesim.driver.sequential import (
     StoppingRule,
     decision_interval,
     make_rules,
+    next_look,
     paths_to_decide,
+    schedule,
     stop_reason,
 )
 from sdesim.estimators import (
@@ -91,10 +93,7 @@ class _PlainRun:
     def paths(self) -> int:
         return self.acc.total
 
-    def next_paths(self, max_paths: int) -> int | None:
-        nxt = min(2 * self.paths, max_paths)
-        nxt -= nxt % self.acc.group if nxt > self.paths + self.acc.group else 0
-        return nxt if nxt > self.paths else None
+    unit = 1  # looks at any number of paths
 
     def grow(self, paths: int) -> None:
         self.acc.grow(paths)
@@ -153,9 +152,10 @@ class _CloningRun:
     def paths(self) -> int:
         return self.large.count * self.per_group
 
-    def next_paths(self, max_paths: int) -> int | None:
-        groups = min(2 * self.large.count, max_paths // self.per_group)
-        return groups * self.per_group if groups > self.large.count else None
+    @property
+    def unit(self) -> int:
+        """Looks fall on whole groups."""
+        return self.per_group
 
     def grow(self, paths: int) -> None:
         self.large.grow(paths // self.per_group)
@@ -248,9 +248,7 @@ def _looks(run, pts, sch, law, meter, progress, rules, bias, clock, first=None):
     :mod:`sdesim.driver.sequential`); per point its last look's estimate and why it stopped.
     ``first``: the first look's estimates when ``run`` has run them already."""
     rule = rules[0]  # the budget is common to the points; the targets are not
-    planned, probe = 1, run.paths
-    while rule.max_paths > probe and (probe := _next(run, probe, rule.max_paths)) is not None:
-        planned += 1
+    planned = len(schedule(run.paths, rule.max_paths, run.unit)) if rule.sequential else 1
     active = np.arange(len(pts))
     out: list[dict[str, Any]] = [{} for _ in pts]
     look, before, per_path = 0, 0, 0.0
@@ -272,7 +270,7 @@ def _looks(run, pts, sch, law, meter, progress, rules, bias, clock, first=None):
                 keep.append(k)
         if not keep:
             break
-        nxt = run.next_paths(rule.max_paths)
+        nxt = next_look(run.paths, rule.max_paths, run.unit)
         elapsed = time.perf_counter() - clock
         if nxt is None or elapsed + per_path * (nxt - run.paths) > rule.max_seconds:
             for k in keep:
@@ -285,16 +283,6 @@ def _looks(run, pts, sch, law, meter, progress, rules, bias, clock, first=None):
     for o, r in zip(out, rules, strict=True):
         o["decision"] = _decision(o["found"].estimate, r, planned, o["paths"])
     return out
-
-
-def _next(run, paths: int, max_paths: int) -> int | None:
-    """The look after one at ``paths`` on ``run``'s schedule (for counting the looks)."""
-    if isinstance(run, _CloningRun):
-        per = run.per_group
-        groups = min(2 * (paths // per), max_paths // per)
-        return groups * per if groups * per > paths else None
-    nxt = min(2 * paths, max_paths)
-    return nxt if nxt > paths else None
 
 
 def _estimate(pts, cfg, sch, law, meter, progress, rules, clock) -> list[_PointEstimate]:

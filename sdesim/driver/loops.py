@@ -13,7 +13,8 @@ An accumulator can be *grown* (:meth:`PlainSums.grow`, :meth:`PopulationCurves.g
 next :func:`run_chunks` runs only the paths it has not seen, so a sequential ensemble
 (:mod:`sdesim.driver.sequential`) adds paths look by look. Looks fall on whole blocks or
 populations, so a run grown to ``N`` paths simulates exactly the paths of one run of ``N``
-(cloning groups: bit for bit; plain batches keep the first look's block size).
+(cloning groups: bit for bit; plain batches keep the first look's block size, and a first
+look of a number of paths that is not a whole number of blocks shifts the later blocks).
 """
 
 from __future__ import annotations
@@ -83,9 +84,12 @@ class PlainSums:
         self.total, self.done = cfg.paths, 0
 
     def grow(self, paths: int) -> None:
-        """Ask for ``paths`` paths in all (the next run adds the missing ones)."""
-        if self.done % self.group:
-            raise ValueError("a plain run grows only from a whole number of blocks")
+        """Ask for ``paths`` paths in all (the next run adds the missing ones).
+
+        The next run's blocks start where this one stopped; from a partial block they lie
+        across the old block grid, each still counted once, in the batch of the block it
+        starts in.
+        """
         self.total = max(self.total, paths)
 
     def select(self, keep: np.ndarray) -> PlainSums:

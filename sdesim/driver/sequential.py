@@ -35,6 +35,7 @@ __all__ = [
     "StoppingRule",
     "make_rules",
     "schedule",
+    "next_look",
     "decision_interval",
     "stop_reason",
     "paths_to_decide",
@@ -119,11 +120,18 @@ def make_rules(
     )
 
 
-def schedule(paths: int, max_paths: int) -> list[int]:
-    """The looks: ``paths`` doubled until ``max_paths`` (which is always the last look)."""
+def next_look(paths: int, max_paths: int, unit: int = 1) -> int | None:
+    """The look after one at ``paths``: twice the paths, at most the whole ``unit``s (cloning
+    groups; 1 for plain paths) that ``max_paths`` holds; ``None`` when no look is left."""
+    nxt = min(2 * paths, max_paths // unit * unit)
+    return nxt if nxt > paths else None
+
+
+def schedule(paths: int, max_paths: int, unit: int = 1) -> list[int]:
+    """Every look from ``paths`` on (:func:`next_look`): doubling, ending on the budget."""
     out = [paths]
-    while out[-1] < max_paths:
-        out.append(min(2 * out[-1], max_paths))
+    while (nxt := next_look(out[-1], max_paths, unit)) is not None:
+        out.append(nxt)
     return out
 
 

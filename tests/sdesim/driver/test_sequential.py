@@ -82,6 +82,15 @@ def test_a_grown_run_is_the_fixed_run_of_its_final_paths():
     np.testing.assert_allclose(grown.log_mean_q, fixed.log_mean_q, rtol=0, atol=1e-14)
 
 
+def test_a_run_grows_from_a_partial_block():
+    # 1000 paths are 31.25 blocks of 32: the looks at 2000 and 4000 still add each path once
+    kw = dict(t_end=100.0, estimator="plain", progress=False)
+    grown = simulate(*LIGHT, paths=1000, target_halfwidth=1e-9, max_paths=4000, **kw)
+    assert grown.paths == 4000 and grown.looks == 3
+    fixed = simulate(*LIGHT, paths=4000, **kw)
+    np.testing.assert_allclose(grown.log_mean_q, fixed.log_mean_q, rtol=0, atol=1e-14)
+
+
 def test_a_grown_cloning_run_adds_whole_groups():
     kw = dict(t_end=200.0, estimator="robust", progress=False)
     r = simulate(*LIGHT, paths=400, target_halfwidth=1e-9, max_paths=1600, **kw)
