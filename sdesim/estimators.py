@@ -295,37 +295,59 @@ def plain_estimate(
     window : fitting window; default the second half of ``[0, times[-1]]``.
     frequencies : nuisance harmonics for the fit (see :func:`least_squares_slope`).
     """
-    keep = np.asarray(batch_counts) > 0
-    ls = np.asarray(batch_log_sum, dtype=float)[keep]
-    n = np.asarray(batch_counts, dtype=float)[keep]
-    nb = ls.shape[0]
+
+    def mean_curve(ls: np.ndarray, n: np.ndarray) -> np.ndarray:
+        return _lse(ls, axis=0) - math.log(n.sum())
+
+    return _batch_jackknife(
+        times, batch_log_sum, batch_counts, window, mean_curve, "plain", frequencies, 1.0
+    )
+
+
+def _batch_jackknife(
+    times: np.ndarray,
+    data: np.ndarray,
+    counts: np.ndarray,
+    window: tuple[float, float] | None,
+    curve_of: Any,
+    method: str,
+    frequencies: tuple[float, ...] = (),
+    scale: float = 1.0,
+) -> GrowthRateEstimate:
+    """A slope with a delete-one-batch jackknife interval, shared by :func:`plain_estimate`
+    and :func:`lyapunov_estimate`: ``curve_of(data[batches], counts[batches])`` is the curve
+    of a set of batches, its slope over the window times ``scale`` the estimate, the slopes of
+    the window's halves its drift (empty batches are ignored)."""
+    keep = np.asarray(counts) > 0
+    d = np.asarray(data, dtype=float)[keep]
+    n = np.asarray(counts, dtype=float)[keep]
+    nb = d.shape[0]
     if nb < 2:
         raise ParameterError(f"paths = {int(n.sum())} give {nb} batch: the jackknife needs >= 2")
     mask = window_mask(times, window)
     first, second = _halves(mask)
+    full = curve_of(d, n)
+    if frequencies:
+        frequencies = dominant_frequencies(times, full, mask, frequencies)
 
     def fit(curve: np.ndarray) -> tuple[float, float]:
         return (
-            float(least_squares_slope(times, curve, mask, frequencies)),
-            float(
+            scale * float(least_squares_slope(times, curve, mask, frequencies)),
+            scale
+            * float(
                 least_squares_slope(times, curve, first, frequencies)
                 - least_squares_slope(times, curve, second, frequencies)
             ),
         )
 
-    full = _lse(ls, axis=0) - math.log(n.sum())
-    if frequencies:
-        frequencies = dominant_frequencies(times, full, mask, frequencies)
     rate, drift = fit(full)
-    loo = np.empty((nb, 2))
     others = ~np.eye(nb, dtype=bool)
-    for g in range(nb):
-        loo[g] = fit(_lse(ls[others[g]], axis=0) - math.log(n.sum() - n[g]))
+    loo = np.array([fit(curve_of(d[others[g]], n[others[g]])) for g in range(nb)])
     se, drift_se = np.sqrt((nb - 1) / nb * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
     q = stats.t.ppf(0.975, nb - 1)
     ci, sys = _interval(rate, float(se), q, drift, float(drift_se), nb - 1)
     t = np.asarray(times)[mask]
-    return GrowthRateEstimate(rate, ci, float(se), "plain", nb, (float(t[0]), float(t[-1])), sys)
+    return GrowthRateEstimate(rate, ci, float(se), method, nb, (float(t[0]), float(t[-1])), sys)
 
 
 @dataclass(frozen=True)
@@ -445,33 +467,12 @@ def lyapunov_estimate(
     batch_sum_log_q : shape ``(B, T)``, ``sum_{i in batch} log Q_i(t)``.
     batch_counts : shape ``(B,)``, paths per batch (empty batches are ignored).
     """
-    keep = np.asarray(batch_counts) > 0
-    sums = np.asarray(batch_sum_log_q, dtype=float)[keep]
-    n = np.asarray(batch_counts, dtype=float)[keep]
-    nb = sums.shape[0]
-    if nb < 2:
-        raise ParameterError(f"paths = {int(n.sum())} give {nb} batch: the jackknife needs >= 2")
-    mask = window_mask(times, window)
-    first, second = _halves(mask)
 
-    def fit(curve: np.ndarray) -> np.ndarray:
-        return 0.5 * np.array(
-            [
-                least_squares_slope(times, curve, mask),
-                least_squares_slope(times, curve, first)
-                - least_squares_slope(times, curve, second),
-            ]
-        )
+    def mean_log_q(sums: np.ndarray, n: np.ndarray) -> np.ndarray:
+        return sums.sum(axis=0) / n.sum()
 
-    total, count = sums.sum(axis=0), n.sum()
-    rate, drift = fit(total / count)
-    loo = np.array([fit((total - sums[g]) / (count - n[g])) for g in range(nb)])
-    se, drift_se = np.sqrt((nb - 1) / nb * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
-    q = stats.t.ppf(0.975, nb - 1)
-    ci, sys = _interval(float(rate), float(se), q, float(drift), float(drift_se), nb - 1)
-    t = np.asarray(times)[mask]
-    return GrowthRateEstimate(
-        float(rate), ci, float(se), "lyapunov", nb, (float(t[0]), float(t[-1])), sys
+    return _batch_jackknife(
+        times, batch_sum_log_q, batch_counts, window, mean_log_q, "lyapunov", scale=0.5
     )
 
 

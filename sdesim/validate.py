@@ -321,16 +321,11 @@ def _monte_carlo_checks(p, r, a, run, seed) -> tuple[list[str], dict[str, Any]]:
         eta, omega, b, Omega, gamma = p
         pair: tuple[float, float] | None
         try:
-            pair = (
-                float(
-                    scheme_growth_rate(r.variant, eta, omega, b, Omega, gamma, r.dt, noise=r.noise)
-                ),
-                float(
-                    scheme_growth_rate(
-                        r.variant, eta, omega, b, Omega, gamma, 0.5 * r.dt, noise=r.noise
-                    )
-                ),
-            )
+            s_at = [
+                float(scheme_growth_rate(r.variant, eta, omega, b, Omega, gamma, h, noise=r.noise))
+                for h in (r.dt, 0.5 * r.dt)
+            ]
+            pair = (s_at[0], s_at[1])
         except (ParameterError, ValueError, NotImplementedError):
             pair = None
         if pair is not None:

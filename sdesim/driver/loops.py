@@ -102,16 +102,13 @@ class PlainSums:
         return _round_chunk(self.cfg.chunk, self.group * ndev, self.cfg.paths)
 
     def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
-        out = np.moveaxis(out, 0, -2)  # (points, blocks, n_save, 3)
-        for b in range(out.shape[1]):
-            n_in = int(valid[b * self.group : (b + 1) * self.group].sum())
-            if n_in == 0:
-                continue
-            g = (first // self.group + b) % BATCHES
-            self.counts[g] += n_in
-            a = self.acc[:, g]
-            a[..., :2] = np.logaddexp(a[..., :2], out[:, b, :, :2])
-            a[..., 2] = np.maximum(a[..., 2], out[:, b, :, 2])
+        merge_blocks(self, first, out, valid)
+
+    @staticmethod
+    def merge(a: np.ndarray, block: np.ndarray) -> None:
+        """Add one block's ``(log sum Q, log sum Q^2, log max Q)`` to a batch's."""
+        a[..., :2] = np.logaddexp(a[..., :2], block[..., :2])
+        a[..., 2] = np.maximum(a[..., 2], block[..., 2])
 
     def result(self) -> tuple[np.ndarray, np.ndarray]:
         """``(stats, counts)``: stats ``(points, B, T, 3)`` with the initial state at ``t = 0``."""
@@ -123,6 +120,20 @@ class PlainSums:
         )
         start = np.broadcast_to(start[:, :, None, :], self.acc.shape[:2] + (1, 3))
         return np.concatenate([start, self.acc], axis=2), self.counts
+
+
+def merge_blocks(acc: Any, first: int, out: np.ndarray, valid: np.ndarray) -> None:
+    """Fold a chunk's per-block statistics ``out`` (``(n_save, points, blocks, stats)``) into
+    ``acc``'s fixed batches: block ``j`` of global index goes to batch ``j mod B``, in
+    increasing ``j``, combined by ``acc.merge``; ``acc.counts`` counts the valid paths."""
+    out = np.moveaxis(out, 0, -2)  # (points, blocks, n_save, stats)
+    for b in range(out.shape[1]):
+        n_in = int(valid[b * acc.group : (b + 1) * acc.group].sum())
+        if n_in == 0:
+            continue
+        g = (first // acc.group + b) % BATCHES
+        acc.counts[g] += n_in
+        acc.merge(acc.acc[:, g], out[:, b])
 
 
 class PopulationCurves:
@@ -199,17 +210,13 @@ class PowerSums:
     chunk_paths = PlainSums.chunk_paths
 
     def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
-        out = np.moveaxis(out, 0, -2)  # (points, blocks, n_save, k + 1)
+        merge_blocks(self, first, out, valid)
+
+    def merge(self, a: np.ndarray, block: np.ndarray) -> None:
+        """Add one block's ``log sum Q^s`` (each ``s``) and ``sum log Q`` to a batch's."""
         k = len(self.powers)
-        for b in range(out.shape[1]):
-            n_in = int(valid[b * self.group : (b + 1) * self.group].sum())
-            if n_in == 0:
-                continue
-            g = (first // self.group + b) % BATCHES
-            self.counts[g] += n_in
-            a = self.acc[:, g]
-            a[..., :k] = np.logaddexp(a[..., :k], out[:, b, :, :k])
-            a[..., k] += out[:, b, :, k]
+        a[..., :k] = np.logaddexp(a[..., :k], block[..., :k])
+        a[..., k] += block[..., k]
 
     def result(self) -> tuple[np.ndarray, np.ndarray]:
         """``(stats, counts)`` with the initial state at ``t = 0`` prepended."""

@@ -24,7 +24,7 @@ import jax
 import numpy as np
 
 from analytic._validate import ParameterError, check_real
-from sdesim.driver.api import _can_clone, _CloningRun
+from sdesim.driver.api import _can_clone, _CloningRun, _variants
 from sdesim.driver.config import check_points, make_config
 from sdesim.driver.loops import Meter, PowerSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
@@ -223,7 +223,6 @@ def moment_spectrum(
         k = len(ps)
         ests, kinds, reasons, paths_of = [], [], [], []
         for j, q in enumerate(ps):
-            est = plain_estimate(cfg.times, stats[0, :, :, j], counts, cfg.window, freqs)
             tot = np.logaddexp.reduce(stats[0, :, end, [j, k + j]], axis=1)
             ess = float(np.exp(2 * tot[0] - tot[1]))
             use, why = needs_robust(TailDiagnostics(ess, 0.0, cfg.paths))
@@ -237,6 +236,7 @@ def moment_spectrum(
                 kinds.append("robust")
                 reasons.append("requested" if estimator == "robust" else f"weights Q^(p/2): {why}")
             else:
+                est = plain_estimate(cfg.times, stats[0, :, :, j], counts, cfg.window, freqs)
                 paths_of.append(cfg.paths)
                 kinds.append("plain")
                 reasons.append("requested" if estimator == "plain" else why)
@@ -306,12 +306,9 @@ def lyapunov_batch(
         devices=resolve_devices(None),
     )
     out: list[Any] = [None] * len(pts)
-    groups: dict[Any, list[int]] = {}
-    for k, pt in enumerate(pts):
-        groups.setdefault(resolve("default", cfg.noise, float(pt[4])), []).append(k)
     meter = Meter()
     with jax.enable_x64(True):
-        for (sch, law), idx in groups.items():
+        for (sch, law), idx in _variants(pts, cfg, "default").items():
             stats, counts = run_chunks(
                 PowerSums(cfg, len(idx), ()), pts[idx], cfg, sch, law, meter, progress=progress
             )
