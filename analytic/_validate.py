@@ -17,11 +17,50 @@ class ParameterError(ValueError):
     """A parameter is outside its allowed range (the message says which and why)."""
 
 
+#: The longest value a message quotes in full [characters]; longer ones are abbreviated.
+MAX_SHOWN = 60
+
+
+def quoted(value: Any) -> str:
+    """``repr(value)``, abbreviated past :data:`MAX_SHOWN` characters (an integer by its
+    number of digits), so that a message stays one readable line."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        digits = len(str(abs(value)))
+        if digits > MAX_SHOWN:
+            sign = "-" if value < 0 else ""
+            return f"{sign}{str(abs(value))[:12]}... (an integer of {digits} digits)"
+    text = repr(value)
+    return text if len(text) <= MAX_SHOWN else text[: MAX_SHOWN - 3] + "..."
+
+
 def _describe(value: Any) -> str:
     arr = np.asarray(value)
     if arr.ndim == 0:
-        return repr(arr.item()) if arr.dtype.kind in "biuf" else repr(value)
+        return quoted(arr.item()) if arr.dtype.kind in "biuf" else quoted(value)
     return f"array of shape {arr.shape}"
+
+
+def _too_large(name: str, value: Any) -> ParameterError:
+    """The error for a number (or an entry of ``value``) too large for a float."""
+    limit = f"must be finite, at most {np.finfo(float).max:.4g} in size"
+    if isinstance(value, int):
+        return ParameterError(f"{name} = {quoted(value)} is too large for a float: {limit}")
+    try:
+        flat = list(np.asarray(value, dtype=object).ravel())
+    except ValueError:  # ragged: name the value only
+        flat = []
+    big = next((v for v in flat if isinstance(v, int) and not fits_float(v)), None)
+    entry = "" if big is None else f"its entry {quoted(big)} "
+    return ParameterError(f"{name} = {_describe(value)}: {entry}is too large for a float: {limit}")
+
+
+def fits_float(value: float) -> bool:
+    """Whether a number converts to a float (a Python integer may be far beyond 1.8e308)."""
+    try:
+        float(value)
+    except OverflowError:
+        return False
+    return True
 
 
 def check_real(
@@ -39,8 +78,10 @@ def check_real(
     """
     try:
         arr = np.asarray(value, dtype=float)
+    except OverflowError:  # a Python integer beyond float's range (10**400)
+        raise _too_large(name, value) from None
     except (TypeError, ValueError):
-        raise ParameterError(f"{name} = {value!r} is not a number") from None
+        raise ParameterError(f"{name} = {quoted(value)} is not a number") from None
     left = "(" if lo_open or lo == -math.inf else "["
     right = ")" if hi_open or hi == math.inf else "]"
     allowed = f"{left}{lo:g}, {hi:g}{right}"
@@ -109,11 +150,14 @@ def check_int(name: str, value: Any, *, lo: int = 1, hi: int | None = None) -> i
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise ParameterError(f"{name} = {value!r} is not an integer")
+            raise ParameterError(f"{name} = {quoted(value)} is not an integer")
+    if not fits_float(int(value)):
+        raise _too_large(name, int(value))
     top = "inf)" if hi is None else f"{hi}]"
     if value < lo or (hi is not None and value > hi):
         raise ParameterError(
-            f"{name} = {value} is outside the allowed range: must be an integer in [{lo}, {top}"
+            f"{name} = {quoted(int(value))} is outside the allowed range: must be an integer in "
+            f"[{lo}, {top}"
         )
     return int(value)
 

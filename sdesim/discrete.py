@@ -26,41 +26,71 @@ cheap noise, free of Monte Carlo error.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
+from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError, check_int, check_positive, check_real
 from sdesim.noise import GaussianNoise, Noise
 from sdesim.schemes import Params, Scheme, resolve
 
-__all__ = ["step_matrix", "scheme_growth_rate", "system_scheme_growth_rate", "second_moment_map"]
+__all__ = [
+    "step_matrix",
+    "step_maps",
+    "recursion_rates",
+    "scheme_growth_rate",
+    "system_scheme_growth_rate",
+    "second_moment_map",
+]
 
 
-def _one_point_lanes(params: Any) -> Any:
-    """One point's coefficients with the points axis and a lane axis (``(1, 1, ...)``)."""
+def _lanes(params: Any) -> Any:
+    """The points' coefficients with a lane axis (``(P, 1, ...)``), in float64."""
     return jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=jnp.float64)[:, None], params)
 
 
-def _map_of(sch: Scheme, params: Any, n: int, dt: float, Omega: float, psi_e: Any) -> np.ndarray:
-    """``M(psi_e)``: the ``n x n`` map of one homogeneous step of ``sch`` that sees the phase
-    ``psi_e``, from ``sch.step`` applied to the unit vectors with zero noise (``params``: one
-    point's coefficients with a leading points axis of 1)."""
+def step_maps(
+    sch: Scheme, params: Any, n: int, dt: float, Omega: np.ndarray, psi_e: Any
+) -> np.ndarray:
+    """``M(psi_e)`` of every point: the ``n x n`` map of one homogeneous step of ``sch`` that
+    sees the phase ``psi_e``, from ``sch.step`` applied to the unit vectors with zero noise.
+
+    ``params``: the points' coefficients (leading axis ``P``), ``Omega`` shape ``(P,)``,
+    ``psi_e`` shape ``(G,)``. Returns shape ``(P, G, n, n)``. All points go through the step
+    at once, compiled once per scheme, dimension and step (op by op the step's primitives
+    would each compile on first use: seconds in a fresh process).
+    """
     with jax.enable_x64(True):
-        coeffs = sch.prepare(_one_point_lanes(sch.host_params(params, dt)), dt)
-        psi0 = jnp.asarray(psi_e, dtype=jnp.float64).ravel()[None, :]
-        psi0 = psi0 - Omega * (sch.eval_fraction or 0.0) * dt
-        dw = jnp.zeros((sch.noise_dim,) + psi0.shape, dtype=jnp.float64)
+        host = jax.tree_util.tree_map(
+            lambda a: jnp.asarray(a, dtype=jnp.float64), sch.host_params(params, dt)
+        )
+        psi = jnp.asarray(psi_e, dtype=jnp.float64).ravel()
+        out = _compiled_maps(sch, n, float(dt))(host, jnp.asarray(Omega, dtype=jnp.float64), psi)
+        return np.asarray(out)  # (P, G, n, n): column j is e_j's image
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled_maps(sch: Scheme, n: int, dt: float) -> Any:
+    """The jitted body of :func:`step_maps` for one scheme, dimension and step (the step is
+    static: the noise law's spread is a Python number of it)."""
+
+    def maps(host: Any, Omega: Any, psi: Any) -> Any:
+        coeffs = sch.prepare(jax.tree_util.tree_map(lambda a: a[:, None], host), dt)
+        psi0 = psi[None, :] - Omega[:, None] * (sch.eval_fraction or 0.0) * dt
+        dw = jnp.zeros((sch.noise_dim,) + psi0.shape, dtype=psi0.dtype)
         shape = psi0.shape
         cols = []
         for j in range(n):
             x0 = tuple(jnp.full(shape, float(i == j)) for i in range(n))
             out = sch.observe(sch.step(sch.initial_state(x0, psi0), coeffs, dw, dt))
-            cols.append(jnp.stack([jnp.broadcast_to(v, shape)[0] for v in out], axis=-1))
-        m = jnp.stack(cols, axis=-1)  # (G, n, n): column j is the image of e_j
-        return np.asarray(m).reshape(np.shape(psi_e) + (n, n))
+            cols.append(jnp.stack([jnp.broadcast_to(v, shape) for v in out], axis=-1))
+        return jnp.stack(cols, axis=-1)
+
+    return jax.jit(maps)
 
 
 def _exact_scheme(sch: Scheme) -> Scheme:
@@ -94,7 +124,8 @@ def step_matrix(
     """
     sch, _ = resolve(scheme, "auto", gamma)
     params = Params(*(np.array([float(p)]) for p in (eta, omega, b, Omega, gamma, 0.0)))
-    return _map_of(_exact_scheme(sch), params, 2, dt, Omega, psi_e)
+    maps = step_maps(_exact_scheme(sch), params, 2, dt, np.array([Omega]), psi_e)
+    return maps[0].reshape(np.shape(psi_e) + (2, 2))
 
 
 def _pairs(n: int) -> list[tuple[int, int]]:
@@ -121,32 +152,53 @@ def second_moment_map(m: np.ndarray) -> np.ndarray:
     return np.stack(rows, axis=-2)
 
 
-def _recursion_rate(
+@single_blas_thread  # eigenvalues of a few hundred wide: one thread is faster
+def recursion_rates(
     sch: Scheme,
     law: Noise | None,
     params: Any,
     n: int,
+    dt: float,
+    k_max: int,
+) -> np.ndarray:
+    """``log(spectral radius) / dt`` of the truncated Fourier-mode recursion (module docstring)
+    of every point of ``params`` (leading axis ``P``), shape ``(P,)``."""
+    degree = 2 * sch.phase_degree  # of S(psi_e) in exp(i psi_e)
+    samples = 1 << (2 * degree + 1).bit_length()  # > 2 degree + 1 angles: exact coefficients
+    angles = 2 * np.pi * np.arange(samples) / samples
+    Omega = np.atleast_1d(np.asarray(params.Omega, dtype=float))
+    gamma = np.atleast_1d(np.asarray(params.gamma, dtype=float))
+    s = second_moment_map(step_maps(sch, params, n, dt, Omega, angles))
+    # S_j = (1/N) sum_s S(psi_s) exp(-i j psi_s): exact for |j| <= degree since N > 2 degree + 1
+    js = np.arange(-degree, degree + 1)
+    s_j = np.einsum("js,psab->pjab", np.exp(-1j * np.outer(js, angles)), s) / samples
+    return np.array(
+        [
+            _rate_of(s_j[p], js, sch, law, float(Omega[p]), float(gamma[p]), dt, k_max)
+            for p in range(len(Omega))
+        ]
+    )
+
+
+def _rate_of(
+    s_j: np.ndarray,
+    js: np.ndarray,
+    sch: Scheme,
+    law: Noise | None,
     Omega: float,
     gamma: float,
     dt: float,
     k_max: int,
 ) -> float:
-    """``log(spectral radius) / dt`` of the truncated Fourier-mode recursion (module docstring)."""
+    """One point's rate from its map's Fourier coefficients ``s_j`` (shape ``(J, s, s)``)."""
     phi = (law or GaussianNoise()).characteristic
-    degree = 2 * sch.phase_degree  # of S(psi_e) in exp(i psi_e)
-    samples = 1 << (2 * degree + 1).bit_length()  # > 2 degree + 1 angles: exact coefficients
-    angles = 2 * np.pi * np.arange(samples) / samples
-    s = second_moment_map(_map_of(sch, params, n, dt, Omega, angles))
-    # S_j = (1/N) sum_s S(psi_s) exp(-i j psi_s): exact for |j| <= degree since N > 2 degree + 1
-    js = np.arange(-degree, degree + 1)
-    s_j = np.einsum("js,sab->jab", np.exp(-1j * np.outer(js, angles)), s) / samples
     a = sch.eval_fraction
     assert a is not None
 
     def f(m: Any, tau: float) -> Any:
         return np.exp(1j * m * Omega * tau) * phi(m * gamma * np.sqrt(tau))
 
-    size, modes = s.shape[-1], 2 * k_max + 1
+    size, modes = s_j.shape[-1], 2 * k_max + 1
     big = np.zeros((size * modes, size * modes), dtype=complex)
     for row, k in enumerate(range(-k_max, k_max + 1)):
         for j, sj in zip(js, s_j, strict=True):
@@ -208,7 +260,7 @@ def scheme_growth_rate(
     k_max = check_int("modes", modes, lo=4, hi=400)
     sch, law = resolve(scheme, noise, gamma)
     params = Params(*(np.array([float(p)]) for p in (eta, omega, b, Omega, gamma, 0.0)))
-    return _recursion_rate(_exact_scheme(sch), law, params, 2, Omega, gamma, dt, k_max)
+    return float(recursion_rates(_exact_scheme(sch), law, params, 2, dt, k_max)[0])
 
 
 def system_scheme_growth_rate(
@@ -239,5 +291,4 @@ def system_scheme_growth_rate(
     k_max = check_int("modes", modes, lo=4, hi=400)
     pts = system_points(system)
     sch, law = pts.structure.resolve(scheme, noise, float(system.gamma))
-    n, Omega, gamma = pts.structure.n, float(system.Omega), float(system.gamma)
-    return _recursion_rate(sch, law, pts.params, n, Omega, gamma, dt, k_max)
+    return float(recursion_rates(sch, law, pts.params, pts.structure.n, dt, k_max)[0])

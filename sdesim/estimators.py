@@ -58,7 +58,7 @@ the second half of ``[0, t_end]``, where the transient from the initial state ha
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import jax
@@ -67,11 +67,12 @@ import numpy as np
 from jax import lax
 from scipy import stats
 
+from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError
-from sdesim.periodic_fit import RESOLUTION
+from sdesim.budget import ErrorBudget, window_budget
 from sdesim.slopes import (
+    WindowFit,
     dominant_frequencies,
-    halves,
     harmonics,
     least_squares_slope,
     window_mask,
@@ -123,20 +124,18 @@ MAX_SHARE = 0.05
 
 @dataclass(frozen=True)
 class GrowthRateEstimate:
-    """A growth rate with its 95% interval.
+    """A growth rate with its 95% interval and the error budget that makes it.
 
     Attributes
     ----------
     rate : estimate of ``Lambda`` [1/time].
-    ci95 : ``(low, high)``.
+    ci95 : ``(low, high)``, ``rate -+ budget.total``.
     stderr : standard error.
     method : ``'plain'`` (jackknife over batches) or ``'robust'`` (cloning, over replicas).
     groups : number of batches or replicas that enter the interval.
     window : the fitting window ``(t0, t1)``.
-    systematic : drift of the slope between the window's two halves, added to the interval's
-        half-width when it is significant (at the 3-sigma level, :data:`DRIFT_LEVEL`): the curve is
-        not yet a straight line there (a transient that has not died out), which resampling the
-        paths cannot reveal.  0 when no significant drift was found.
+    budget : the interval's parts (:class:`sdesim.budget.ErrorBudget`): sampling, the
+        window's transient, the step's bias (added by the driver), the fit's resolution.
     population_bias : ``robust`` only: the measured finite-population bias of the large
         populations' mean slope (``Lambda_M`` minus the extrapolated rate), which the
         extrapolation removed; ``None`` otherwise.
@@ -151,7 +150,7 @@ class GrowthRateEstimate:
     method: str
     groups: int
     window: tuple[float, float]
-    systematic: float = 0.0
+    budget: ErrorBudget
     population_bias: float | None = None
     dof: int | None = None
 
@@ -160,9 +159,19 @@ class GrowthRateEstimate:
         return 0.5 * (self.ci95[1] - self.ci95[0])
 
     @property
+    def systematic(self) -> float:
+        """The parts of the interval that more paths do not shrink (window, step, fit)."""
+        return self.budget.systematic
+
+    @property
     def t_dof(self) -> int:
         """The degrees of freedom of the interval's t quantile (``dof``, else ``groups - 1``)."""
         return max(1, self.groups - 1) if self.dof is None else self.dof
+
+    def with_budget(self, budget: ErrorBudget) -> GrowthRateEstimate:
+        """This estimate with ``budget``, its interval the rate -+ the budget's total."""
+        half = budget.total
+        return replace(self, budget=budget, ci95=(float(self.rate - half), float(self.rate + half)))
 
 
 @dataclass(frozen=True)
@@ -181,22 +190,6 @@ class TailDiagnostics:
     paths: int
 
 
-#: Two-sided level at which the window's drift counts as real (that of 3 sigma for a normal).
-DRIFT_LEVEL = 2 * stats.norm.sf(3.0)
-
-
-def _interval(
-    rate: float, se: float, q: float, drift: float, drift_se: float, dof: int
-) -> tuple[tuple[float, float], float]:
-    """95% interval: statistical part plus the drift when the drift is significant (at the
-    3-sigma level of a t variable with the estimate's ``dof``, so that few groups do not turn
-    noise into a systematic term)."""
-    q_drift = stats.t.ppf(1.0 - DRIFT_LEVEL / 2, dof)
-    sys = abs(drift) if abs(drift) > q_drift * drift_se else 0.0
-    half = q * se + sys
-    return (float(rate - half), float(rate + half)), float(sys)
-
-
 def _lse(x: np.ndarray, axis: int) -> np.ndarray:
     m = np.max(x, axis=axis, keepdims=True)
     m = np.where(np.isfinite(m), m, 0.0)
@@ -212,6 +205,7 @@ def plain_estimate(
     window: tuple[float, float] | None = None,
     frequencies: tuple[float, ...] = (),
     floquet: bool = True,
+    trace: float | None = None,
 ) -> GrowthRateEstimate:
     """Slope of ``log E[Q](t)`` with a delete-one-batch jackknife interval.
 
@@ -224,16 +218,20 @@ def plain_estimate(
     frequencies : nuisance harmonics for the fit (see :func:`least_squares_slope`).
     floquet : at gamma = 0, try the Floquet form of ``E[Q]`` (:mod:`sdesim.periodic_fit`);
         False for sums of another power of Q, which that form does not describe.
+    trace : ``tr A0`` of a system of two state components (eq. 8: ``-eta``), which gives the
+        form inside a tongue (:mod:`sdesim.periodic_fit`, (P2)); None: not tried.
     """
 
     def mean_curve(ls: np.ndarray, n: np.ndarray) -> np.ndarray:
         return _lse(ls, axis=0) - math.log(n.sum())
 
     return _batch_jackknife(
-        times, batch_log_sum, batch_counts, window, mean_curve, "plain", frequencies, 1.0, floquet
-    )
+        times, batch_log_sum, batch_counts, window, mean_curve, "plain", frequencies, 1.0,
+        floquet, trace,
+    )  # fmt: skip
 
 
+@single_blas_thread  # the fits are small dense solves: threads cost more than they give
 def _batch_jackknife(
     times: np.ndarray,
     data: np.ndarray,
@@ -244,6 +242,7 @@ def _batch_jackknife(
     frequencies: tuple[float, ...] = (),
     scale: float = 1.0,
     floquet: bool = False,
+    trace: float | None = None,
 ) -> GrowthRateEstimate:
     """A slope with a delete-one-batch jackknife interval, shared by :func:`plain_estimate`
     and :func:`lyapunov_estimate`: ``curve_of(data[batches], counts[batches])`` is the curve
@@ -264,17 +263,19 @@ def _batch_jackknife(
     others = ~np.eye(nb, dtype=bool)
     # the full curve and the nb leave-one-out curves, fitted together
     curves = np.stack([full] + [curve_of(d[others[g]], n[others[g]]) for g in range(nb)])
-    slopes, drifts, periodic = window_slopes(times, curves, mask, frequencies, floquet)
-    slopes, drifts = scale * slopes, scale * drifts
-    rate, drift = float(slopes[0]), float(drifts[0])
-    loo = np.column_stack([slopes[1:], drifts[1:]])
-    se, drift_se = np.sqrt((nb - 1) / nb * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
-    q = stats.t.ppf(0.975, nb - 1)
-    ci, sys = _interval(rate, float(se), q, drift, float(drift_se), nb - 1)
-    if periodic:  # the Floquet form held: its resolution is the interval's floor
-        ci, sys = (ci[0] - RESOLUTION, ci[1] + RESOLUTION), sys + RESOLUTION
-    t = np.asarray(times)[mask]
-    return GrowthRateEstimate(rate, ci, float(se), method, nb, (float(t[0]), float(t[-1])), sys)
+    fit = window_slopes(times, curves, mask, frequencies, floquet, trace).scaled(scale)
+
+    def jackknife(v: np.ndarray) -> float:
+        return float(np.sqrt((nb - 1) / nb * np.sum((v[1:] - v[1:].mean()) ** 2)))
+
+    t = np.asarray(times, dtype=float)[mask]
+    sampled = f"t_0.975,{nb - 1} times the delete-one-batch jackknife over {nb} batches"
+    budget = window_budget(fit, lambda v: v[0], jackknife, stats.t.ppf(0.975, nb - 1), t, sampled)
+    est = GrowthRateEstimate(
+        float(fit.slopes[0]), (0.0, 0.0), jackknife(fit.slopes), method, nb,
+        (float(t[0]), float(t[-1])), budget,
+    )  # fmt: skip
+    return est.with_budget(budget)
 
 
 @dataclass(frozen=True)
@@ -318,6 +319,7 @@ def population_layout(paths: int, replicas: int | None = None) -> PopulationLayo
     return PopulationLayout(groups=replicas, small=small)
 
 
+@single_blas_thread
 def cloning_estimate(
     times: np.ndarray,
     replica_log_mean: np.ndarray,
@@ -350,35 +352,33 @@ def cloning_estimate(
     if r < 2:
         raise ParameterError(f"replicas = {r}: the cloning interval needs >= 2")
     mask = window_mask(times, window)
-    first, second = halves(mask)
     if frequencies:
         frequencies = dominant_frequencies(times, curves.mean(axis=0), mask, frequencies)
-
-    def slopes_of(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        s = least_squares_slope(times, c, mask, frequencies)
-        d = least_squares_slope(times, c, first, frequencies) - least_squares_slope(
-            times, c, second, frequencies
-        )
-        return s, d
-
-    slopes, drifts = slopes_of(curves)
+    fit = window_slopes(times, curves, mask, frequencies)
     bias = None
     if small is not None:
-        s_small, d_small = slopes_of(np.asarray(small, dtype=float))
-        large_mean = float(slopes.mean())
-        slopes = (ratio * slopes - s_small) / (ratio - 1)
-        drifts = (ratio * drifts - d_small) / (ratio - 1)
-        bias = large_mean - float(slopes.mean())
-    rate = float(slopes.mean())
-    se = float(slopes.std(ddof=1) / math.sqrt(r))
-    q = stats.t.ppf(0.975, r - 1)
-    ci, sys = _interval(
-        rate, se, q, float(drifts.mean()), float(drifts.std(ddof=1) / math.sqrt(r)), r - 1
-    )
-    t = np.asarray(times)[mask]
-    return GrowthRateEstimate(
-        rate, ci, se, "robust", r, (float(t[0]), float(t[-1])), sys, population_bias=bias
-    )
+        fine = window_slopes(times, np.asarray(small, dtype=float), mask, frequencies)
+        large_mean = float(fit.slopes.mean())
+        fit = WindowFit(
+            *((ratio * a - b) / (ratio - 1) for a, b in zip(_parts(fit), _parts(fine), strict=True))
+        )
+        bias = large_mean - float(fit.slopes.mean())
+
+    def spread(v: np.ndarray) -> float:
+        return float(v.std(ddof=1) / math.sqrt(r))
+
+    t = np.asarray(times, dtype=float)[mask]
+    sampled = f"t_0.975,{r - 1} times the standard error over {r} independent cloning groups"
+    budget = window_budget(fit, np.mean, spread, stats.t.ppf(0.975, r - 1), t, sampled)
+    est = GrowthRateEstimate(
+        float(fit.slopes.mean()), (0.0, 0.0), spread(fit.slopes), "robust", r,
+        (float(t[0]), float(t[-1])), budget, population_bias=bias,
+    )  # fmt: skip
+    return est.with_budget(budget)
+
+
+def _parts(fit: WindowFit) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return fit.slopes, fit.halves, fit.thirds
 
 
 def lyapunov_estimate(

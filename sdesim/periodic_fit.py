@@ -16,7 +16,18 @@ that no resampling interval sees (docs/estimators.md).  Fitting (P1) itself does
 ``(lambda, f)`` the coefficients of the ``K`` harmonics are a linear least-squares problem, and
 ``(lambda, f)`` minimise what is left (variable projection, Golub & Pereyra 1973).
 
-The fit is used only where (P1) holds, read from the curve: the relative residual after the
+Inside a tongue (and at its edge) the leading multipliers are real, ``e^{mu_1 T}`` and
+``e^{mu_2 T}``; with two state components ``mu_1 + mu_2 = tr A0 = s`` (the mean of
+``tr A(t)``; eq. 8: ``-eta``), so with ``lambda = 2 mu_1``
+
+    E[Q](t) = e^{lambda t} A(t) + e^{s t} B(t) + e^{(2 s - lambda) t} C(t),              (P2)
+
+``A, B, C`` of period ``2 pi / Omega`` again, and one unknown exponent. Near a tongue's edge the
+gap ``lambda - s`` is about ``eta``: the second term is still in the window and the log fit's
+slope is off by its transient, which (P2) fits exactly (the ``trace`` of
+:func:`periodic_slopes`).
+
+The fit is used only where (P1) or (P2) holds, read from the curve: the relative residual after the
 fit must be below :data:`MODEL_TOL`.  A curve with a second exponent (inside a tongue, a system
 with other modes close behind), a moment of another order (``Q^{p/2}``), or noise in the phase
 leaves a residual many orders above it, and the caller keeps the log fit.
@@ -27,7 +38,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import least_squares
 
-__all__ = ["HARMONICS", "MODEL_TOL", "POINTS_PER_COEFFICIENT", "RESOLUTION", "periodic_slopes"]
+__all__ = [
+    "HARMONICS",
+    "MODEL_TOL",
+    "OFF_FORM",
+    "POINTS_PER_COEFFICIENT",
+    "RESOLUTION",
+    "periodic_slopes",
+]
 
 #: Harmonics of Omega tried, fewest first: A, B, C of (P1) are smooth, and at b of a few
 #: tenths six carry them to rounding.
@@ -38,6 +56,11 @@ HARMONICS = (3, 6, 9)
 #: on the full curve with a thousandfold margin (1e-12), so that the leave-one-out curves,
 #: fitted with the same harmonics, pass this bound for the same reason and not by luck.
 MODEL_TOL = 1e-9
+#: A relative residual above this at any number of harmonics ends the search: the harmonics'
+#: truncation leaves far less (A, B, C are smooth: at b of a few tenths three harmonics leave
+#: 1e-4 or less), so what is left is another form or noise (a cloning curve, phase noise),
+#: which more harmonics cannot fit to MODEL_TOL.
+OFF_FORM = 1e-2
 #: Gauss-Newton steps at most for a leave-one-out curve (it converges quadratically from the
 #: full curve's rate, in three or four).
 NEWTON_STEPS = 20
@@ -61,6 +84,14 @@ def _design(t: np.ndarray, Omega: float, f: float | None, k: int) -> np.ndarray:
         for j in range(-k, k + 1):
             cols += [np.cos((f + j * Omega) * t), np.sin((f + j * Omega) * t)]
     return np.column_stack(cols)
+
+
+def _tongue(t: np.ndarray, Omega: float, k: int, lam: float, trace: float) -> np.ndarray:
+    """The design of (P2) divided by ``e^{lambda t}``: the harmonics times ``1``,
+    ``e^{(s - lambda) t}`` and ``e^{2 (s - lambda) t}`` (from the window's start)."""
+    base = _design(t, Omega, None, k)
+    decay = np.exp((trace - lam) * (t - t[0]))[:, None]
+    return np.column_stack([base, base * decay, base * decay**2])
 
 
 def _fit(
@@ -119,14 +150,80 @@ def periodic_slopes(
     Omega: float,
     frequencies: tuple[float, ...],
     start: float,
+    trace: float | None = None,
 ) -> np.ndarray | None:
-    """Slopes of (P1) for each curve (rows of ``curves``, ``log E[Q]`` on ``times``) over the
-    window ``mask``, shape ``(len(curves),)``; None where (P1) does not hold (module
-    docstring), so that the caller keeps the log fit.
+    """Slopes of (P1), else of (P2) where ``trace`` (``s``) is given, for each curve (rows of
+    ``curves``, ``log E[Q]`` on ``times``) over the window ``mask``, shape
+    ``(len(curves),)``; None where neither holds (module docstring), so that the caller keeps
+    the log fit.
 
     ``frequencies`` are those found in the log fit's residual
     (:func:`sdesim.slopes.dominant_frequencies`), ``start`` its slope."""
     t, y = np.asarray(times, dtype=float)[mask], np.asarray(curves, dtype=float)[:, mask]
+    out = _rotating_slopes(t, y, Omega, frequencies, start)
+    if out is None and trace is not None and np.isfinite(trace):
+        out = _tongue_slopes(t, y, Omega, start, float(trace))
+    return out
+
+
+def _tongue_residual(
+    t: np.ndarray, y: np.ndarray, Omega: float, k: int, lam: float, trace: float
+) -> np.ndarray:
+    """What (P2) with the exponent ``lam`` leaves of ``E[Q]`` (relative, variable projection:
+    the harmonics' coefficients by least squares). QR, not an SVD: the design has full rank
+    inside a tongue (``lambda > s``), and this is the inner loop."""
+    g = y - lam * (t - t.mean())
+    z = np.exp(g - g.max())
+    q, _ = np.linalg.qr(_tongue(t, Omega, k, lam, trace))
+    return (z - q @ (q.T @ z)) / np.linalg.norm(z)
+
+
+def _tongue_fit(
+    t: np.ndarray, y: np.ndarray, Omega: float, k: int, lam: float, trace: float
+) -> tuple[float, float]:
+    """(lambda, relative residual) of (P2) on ``y``: Gauss-Newton on the one exponent from
+    ``lam``, its Jacobian by a forward difference (a step of 1e-7 of the gap ``lam - s``,
+    where the residual's rounding, 1e-14, is far below the change it measures)."""
+    for _ in range(NEWTON_STEPS):
+        r = _tongue_residual(t, y, Omega, k, lam, trace)
+        h = 1e-7 * max(abs(lam - trace), 1e-6)
+        j = (_tongue_residual(t, y, Omega, k, lam + h, trace) - r) / h
+        step = -float(r @ j) / float(j @ j)
+        lam += step
+        if abs(step) < 1e-15:
+            break
+    return lam, float(np.linalg.norm(_tongue_residual(t, y, Omega, k, lam, trace)))
+
+
+def _tongue_slopes(
+    t: np.ndarray, y: np.ndarray, Omega: float, start: float, trace: float
+) -> np.ndarray | None:
+    """(P2)'s slopes of every curve, or None where it does not hold."""
+    if not start > trace:  # (P2) has lambda = 2 mu_1 > mu_1 + mu_2 = s
+        return None
+    for k in HARMONICS:
+        if t.size < POINTS_PER_COEFFICIENT * 3 * (2 * k + 1):
+            return None
+        lam, r = _tongue_fit(t, y[0], Omega, k, start, trace)
+        if r < 1e-3 * MODEL_TOL:
+            break
+        if r > OFF_FORM:
+            return None
+    else:
+        return None
+    out = np.empty(len(y))
+    out[0] = lam
+    for j in range(1, len(y)):  # a leave-one-out curve: from the full curve's exponent
+        out[j], r = _tongue_fit(t, y[j], Omega, k, lam, trace)
+        if r >= MODEL_TOL:
+            return None
+    return out
+
+
+def _rotating_slopes(
+    t: np.ndarray, y: np.ndarray, Omega: float, frequencies: tuple[float, ...], start: float
+) -> np.ndarray | None:
+    """(P1)'s slopes of every curve, or None where it does not hold."""
     f0 = _rotation(frequencies, Omega)
     for k in HARMONICS:
         if t.size < POINTS_PER_COEFFICIENT * _design(t[:1], Omega, f0, k).shape[1]:
@@ -134,6 +231,8 @@ def periodic_slopes(
         lam, f, r = _fit(t, y[0], Omega, k, (start, f0))
         if r < 1e-3 * MODEL_TOL:
             break
+        if r > OFF_FORM:
+            return None
     else:
         return None
     basis, _ = np.linalg.qr(_design(t, Omega, f, k))

@@ -39,10 +39,12 @@ def run_result(r: Any) -> dict[str, Any]:
         "window": list(r.estimate.window),
         "half_width": r.half_width,
         "systematic": r.estimate.systematic,
+        "error_budget": r.estimate.budget.as_dict(),
         "stopped_because": r.stopped_because,
         "looks": r.looks,
         "decision": r.decision,
         "population_bias": r.estimate.population_bias,
+        "t_end_asked": r.t_end_asked,
     }
 
 

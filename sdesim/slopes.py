@@ -11,6 +11,8 @@ E[Q]`` and the Floquet form of ``E[Q]`` holds, that form is fitted instead
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from analytic._validate import ParameterError
@@ -23,6 +25,8 @@ __all__ = [
     "dominant_frequencies",
     "harmonics",
     "halves",
+    "thirds",
+    "WindowFit",
 ]
 
 
@@ -128,30 +132,72 @@ def halves(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return first, second
 
 
+def thirds(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The window's three thirds, each sharing its end points with its neighbours (for the
+    transient's decay, :func:`sdesim.budget.window_part`)."""
+    idx = np.flatnonzero(mask)
+    cuts = [idx[0], idx[len(idx) // 3], idx[(2 * len(idx)) // 3], idx[-1]]
+    out = []
+    for lo, hi in zip(cuts[:-1], cuts[1:], strict=True):
+        m = mask.copy()
+        m[idx[(idx < lo) | (idx > hi)]] = False
+        out.append(m)
+    return out[0], out[1], out[2]
+
+
+@dataclass(frozen=True)
+class WindowFit:
+    """Each curve's slope over the window and its sub-windows' differences.
+
+    Attributes
+    ----------
+    slopes : shape ``(C,)``, the slope of each curve over the window.
+    halves : shape ``(C,)``, the first half's slope less the second's (the drift).
+    thirds : shape ``(C, 2)``, ``(s1 - s2, s2 - s3)`` of the window's thirds.
+    periodic : whether the slopes are the Floquet form's (:mod:`sdesim.periodic_fit`); its
+        differences are then zero by that form.
+    """
+
+    slopes: np.ndarray
+    halves: np.ndarray
+    thirds: np.ndarray
+    periodic: bool = False
+
+    def scaled(self, scale: float) -> WindowFit:
+        """Every slope times ``scale`` (half the slope of ``log Q`` is the Lyapunov rate)."""
+        return WindowFit(
+            scale * self.slopes, scale * self.halves, scale * self.thirds, self.periodic
+        )
+
+
 def window_slopes(
     times: np.ndarray,
     curves: np.ndarray,
     mask: np.ndarray,
     frequencies: tuple[float, ...] = (),
     floquet: bool = False,
-) -> tuple[np.ndarray, np.ndarray, bool]:
-    """Slopes of each curve (rows of ``curves``) over the window ``mask`` and their drifts
-    (the first half's slope less the second's), each shape ``(len(curves),)``, and whether they
-    are the Floquet form's.
+    trace: float | None = None,
+) -> WindowFit:
+    """Slopes of each curve (rows of ``curves``) over the window ``mask``, with their halves'
+    and thirds' differences (:class:`WindowFit`).
 
     ``floquet`` (the curves are ``log E[Q]``) at gamma = 0 (``frequencies``: Omega's harmonics
     first, then those found): the slopes of the exact Floquet form of ``E[Q]``
     (:func:`sdesim.periodic_fit.periodic_slopes`) where it holds, whose drift is zero by that
-    form; else, and otherwise, least-squares slopes with ``frequencies`` as nuisance
+    form (``trace``: inside a tongue, of two state components, the form's (P2)); else, and
+    otherwise, least-squares slopes with ``frequencies`` as nuisance
     regressors."""
     if floquet and frequencies:
         start = float(least_squares_slope(times, curves[0], mask, frequencies))
-        fits = periodic_slopes(times, curves, mask, frequencies[0], frequencies, start)
+        fits = periodic_slopes(times, curves, mask, frequencies[0], frequencies, start, trace)
         if fits is not None:
-            return fits, np.zeros_like(fits), True
+            return WindowFit(fits, np.zeros_like(fits), np.zeros((len(fits), 2)), True)
+
+    def slope(m: np.ndarray) -> np.ndarray:
+        return np.atleast_1d(least_squares_slope(times, curves, m, frequencies))
+
     first, second = halves(mask)
-    slopes = least_squares_slope(times, curves, mask, frequencies)
-    drifts = least_squares_slope(times, curves, first, frequencies) - least_squares_slope(
-        times, curves, second, frequencies
+    s1, s2, s3 = (slope(m) for m in thirds(mask))
+    return WindowFit(
+        slope(mask), slope(first) - slope(second), np.stack([s1 - s2, s2 - s3], axis=-1)
     )
-    return slopes, drifts, False

@@ -149,8 +149,14 @@ def _synchrony_law(bf: BridgeFile, b: Bridge, t: Table) -> dict[str, Any]:
         )
     w = b.walkers
     G = b.model.alpha * w.mass_kg.mean * b.model.g
+    alpha = t.get("alpha_rad", math.pi / 2, "Strogatz et al. 2005's phase lag pi/2")
+    gamma = t.get("gamma", 0.0, "no phase noise, as the published model")
     return dict(
-        G_n=float(t.get("G_n", G, "crowd.alpha x the walkers' mean mass x g")),
+        G_n=float(
+            check_positive(
+                "fragility.G_n", t.get("G_n", G, "crowd.alpha x the walkers' mean mass x g")
+            )
+        ),
         C_per_m_s=float(
             check_positive(
                 "fragility.C_per_m_s",
@@ -159,10 +165,10 @@ def _synchrony_law(bf: BridgeFile, b: Bridge, t: Table) -> dict[str, Any]:
                 ),
             )
         ),
-        alpha_rad=float(t.get("alpha_rad", math.pi / 2, "Strogatz et al. 2005's phase lag pi/2")),
+        alpha_rad=float(check_real("fragility.alpha_rad", alpha, lo=-math.pi, hi=math.pi)),
         sigma_rad_s=2 * math.pi * w.gait_frequency_hz.sd,
         mean_rad_s=2 * math.pi * w.gait_frequency_hz.mean,
-        gamma=float(t.get("gamma", 0.0, "no phase noise, as the published model")),
+        gamma=float(check_positive("fragility.gamma", gamma, allow_zero=True)),
     )
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analytic._validate import ParameterError
+from analytic._validate import ParameterError, check_real, quoted
 from analytic.bridge.models import MODELS, critical_pedestrians_by_model
 from analytic.bridge.modes import ONSET_KEYS
 from analytic.bridge.reader import BridgeFile, read_bridge_file
@@ -108,9 +108,9 @@ def _count(table: dict[str, Any], prefix: str, key: str) -> float:
     value = table[key]
     if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
         raise ParameterError(
-            f"{prefix}.{key} = {value!r} is outside the allowed range: must be a crowd >= 0"
+            f"{prefix}.{key} = {quoted(value)} is outside the allowed range: must be a crowd >= 0"
         )
-    return float(value)
+    return float(check_real(f"{prefix}.{key}", value, lo=0.0))  # finite, a float
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,14 @@ from analytic._validate import ParameterError
 from analytic.bridge.modes import mode_bridge
 from analytic.bridge.runs import ResponseInputs, SynchronyInputs, read_response, read_synchrony
 from analytic.bridge.site import Bridge
-from analytic.bridge.sources import SourceLog, Table, in_table_order, is_unsourced, source_texts
+from analytic.bridge.sources import (
+    SourceLog,
+    Table,
+    in_table_order,
+    is_unsourced,
+    source_texts,
+    stale_sources,
+)
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -47,7 +54,9 @@ class BridgeFile:
     response : ResponseInputs
         The ``[response]`` table (defaults where absent).
     sources : dict[str, str]
-        Every input key of the file with its source (:mod:`analytic.bridge.sources`).
+        Every input key of the file with its source (:mod:`analytic.bridge.sources`); the
+        keys without one are :attr:`unsourced`, the source entries for keys the file does not
+        give :attr:`stale_sources`.
     path : str
         The file it was read from.
     defaults : dict[str, Any]
@@ -70,6 +79,12 @@ class BridgeFile:
         """Every input key of the file without a source: no entry, an UNSOURCED one, or a
         default the reader filled in."""
         return tuple(k for k, v in self.sources.items() if is_unsourced(v))
+
+    @property
+    def stale_sources(self) -> tuple[str, ...]:
+        """The keys of the file's source entries for which the file gives no value (renamed
+        or removed: the entry describes nothing the reader reads)."""
+        return stale_sources(self.data)
 
     @property
     def mode_names(self) -> tuple[str, ...]:

@@ -24,7 +24,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from analytic._validate import ParameterError
+from analytic._validate import ParameterError, check_real
 from analytic.bridge.models import MODELS, critical_pedestrians_by_model
 from analytic.bridge.modes import mode_bridge
 from analytic.bridge.reader import BridgeFile
@@ -157,6 +157,7 @@ def _own_ranges(data: dict[str, Any]) -> dict[str, Any]:
         ok = isinstance(pair, list) and len(pair) == 2
         if not ok or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in pair):
             raise ParameterError(f"sensitivity.{key} must be a pair [low, high] of numbers")
+        check_real(f"sensitivity.{key}", pair)  # finite, within a float's range
         if pair[1] < pair[0]:
             raise ParameterError(f"sensitivity.{key} = {pair}: low must not exceed high")
     return own

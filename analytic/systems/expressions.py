@@ -9,7 +9,8 @@ comparisons, ...) is refused before anything is evaluated.  Python's ``eval`` is
 Evaluation is in float64 numpy arithmetic under ``np.errstate(all="raise")``, so an overflow
 (``10**10**10``), a division by zero or the square root of a negative number is a clean
 :class:`~analytic.ParameterError` naming the entry, not an ``inf``, a NaN or a hang; integer
-literals are read as floats first, so no big-integer power is ever computed.  Inputs may be
+literals are read as floats first, so no big-integer power is ever computed (an integer too
+large for a float, a 401-digit number, is refused as such, naming the entry).  Inputs may be
 arrays (one value per chart point): the result then has their broadcast shape.
 """
 
@@ -23,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from analytic._validate import ParameterError
+from analytic._validate import ParameterError, fits_float, quoted
 
 __all__ = ["ALLOWED_FORM", "FUNCTIONS", "MAX_DEPTH", "MAX_LENGTH", "Expression", "parse"]
 
@@ -75,6 +76,8 @@ def _check(
         v = node.value
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise err(f"the constant {v!r} is not a real number")
+        if not fits_float(v):
+            raise err(f"the constant {quoted(v)} is too large for a float")
         return
     if isinstance(node, ast.Name):
         if node.id not in names and node.id not in CONSTANTS:
@@ -191,6 +194,8 @@ def parse(key: str, entry: Any, names: tuple[str, ...]) -> Expression:
     """
     if isinstance(entry, bool) or not isinstance(entry, (int, float, str)):
         raise _fail(key, repr(entry), "is neither a number nor a string", names)
+    if not isinstance(entry, str) and not fits_float(entry):
+        raise _fail(key, quoted(entry), "is too large for a float", names)
     if not isinstance(entry, str) and not math.isfinite(entry):
         raise _fail(key, repr(entry), "is not finite", names)
     text = entry if isinstance(entry, str) else repr(float(entry))

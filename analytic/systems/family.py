@@ -14,11 +14,14 @@ The file format is a contract (the command line and other tools rely on it)::
     S  = [[1, 0.5], [0.5, 1]]               # optional; identity if absent
     [[system.harmonics]]
     k = 1
-    cos = [["0", "0"], ["-w1**2 * b", "0"]] # A_k
-    sin = [["0", "0"], ["0", "0"]]          # B_k, optional
+    cos = [["0", "0"], ["-w1**2 * b", "0"]] # A_k, optional (zero if absent)
+    sin = [["0", "0"], ["0", "0"]]          # B_k, optional (zero if absent)
 
-Those keys and no others: an unknown key is an error naming it (a typo is never ignored).
-Entries are numbers or expressions (:mod:`analytic.systems.expressions`).
+Those keys and no others: an unknown key is an error naming it (a typo is never ignored).  A
+harmonic gives ``cos`` or ``sin`` or both (one alone: the other is zero; neither is an error
+naming it), and ``k`` from 1 to :data:`MAX_HARMONIC`.  Entries are numbers or expressions
+(:mod:`analytic.systems.expressions`); a number too large for a float, as an entry or a
+parameter, is an error naming its key.
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from analytic._validate import ParameterError, check_int, check_real
+from analytic._validate import ParameterError, check_int, check_real, quoted
 from analytic.systems.expressions import CONSTANTS, FUNCTIONS, Expression, parse
 from analytic.systems.system import Harmonic, LinearSystem, SystemStack, check_phase
 
@@ -42,7 +45,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-__all__ = ["REQUIRED_PARAMETERS", "SystemFamily", "make_family", "read_system"]
+__all__ = ["MAX_HARMONIC", "REQUIRED_PARAMETERS", "SystemFamily", "make_family", "read_system"]
 
 #: The phase's parameters every family names.
 REQUIRED_PARAMETERS = ("Omega", "gamma")
@@ -50,6 +53,10 @@ _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _TOP_KEYS = ("name", "parameters", "system")
 _SYSTEM_KEYS = ("A0", "S", "harmonics")
 _HARMONIC_KEYS = ("k", "cos", "sin")
+#: The highest harmonic order a file may give: k turns k times per phase period, and every
+#: solver resolves k Omega (Floquet's steps per period and the range checks' grid of phases
+#: grow with k), so an order beyond a thousand is a typo, not a system.
+MAX_HARMONIC = 1000
 
 Matrix = tuple[tuple[Expression, ...], ...]
 
@@ -70,8 +77,8 @@ class SystemFamily:
     defaults : mapping of str to float
         Every parameter's default value, ``Omega`` and ``gamma`` among them.
     A0 : tuple of tuples of Expression, n x n
-    harmonics : tuple of (int, Matrix, Matrix or None)
-        ``(k, A_k, B_k)`` per harmonic.
+    harmonics : tuple of (int, Matrix or None, Matrix or None)
+        ``(k, A_k, B_k)`` per harmonic (None: a zero matrix, the file did not give it).
     S : Matrix or None
         The quadratic form (None: the identity).
     source : str
@@ -81,7 +88,7 @@ class SystemFamily:
     name: str
     defaults: Mapping[str, float]
     A0: Matrix
-    harmonics: tuple[tuple[int, Matrix, Matrix | None], ...] = ()
+    harmonics: tuple[tuple[int, Matrix | None, Matrix | None], ...] = ()
     S: Matrix | None = None
     source: str = field(default="", compare=False)
 
@@ -113,7 +120,11 @@ class SystemFamily:
         v = self.values(**overrides)
         n = self.n
         hs = tuple(
-            Harmonic(k, _evaluate(c, v, ()), np.zeros((n, n)) if s is None else _evaluate(s, v, ()))
+            Harmonic(
+                k,
+                np.zeros((n, n)) if c is None else _evaluate(c, v, ()),
+                np.zeros((n, n)) if s is None else _evaluate(s, v, ()),
+            )
             for k, c, s in self.harmonics
         )
         S = np.eye(n) if self.S is None else _evaluate(self.S, v, ())
@@ -134,7 +145,8 @@ class SystemFamily:
         cos = np.zeros(shape + (K, n, n))
         sin = np.zeros(shape + (K, n, n))
         for j, (_, c, s) in enumerate(self.harmonics):
-            cos[:, j] = _evaluate(c, v, shape)
+            if c is not None:
+                cos[:, j] = _evaluate(c, v, shape)
             if s is not None:
                 sin[:, j] = _evaluate(s, v, shape)
         big, g = check_phase(np.broadcast_to(v["Omega"], shape), np.broadcast_to(v["gamma"], shape))
@@ -204,6 +216,29 @@ def _unknown(table: Mapping[str, Any], allowed: tuple[str, ...], where: str) -> 
             )
 
 
+def _harmonic(
+    where: str, h: Any, names: tuple[str, ...], n: int
+) -> tuple[int, Matrix | None, Matrix | None]:
+    """One ``[[system.harmonics]]`` table: its order k and its A_k (``cos``) and B_k (``sin``),
+    each optional (None: zero) but not both absent."""
+    if not isinstance(h, Mapping):
+        raise ParameterError(f"{where} must be a table with k and cos (A_k) and/or sin (B_k)")
+    _unknown(h, _HARMONIC_KEYS, where + ".")
+    if "k" not in h:
+        raise ParameterError(f"{where} must give k (an integer >= 1)")
+    if "cos" not in h and "sin" not in h:
+        raise ParameterError(
+            f"{where} (k = {quoted(h['k'])}) gives neither cos (A_k) nor sin (B_k): a harmonic "
+            "must give at least one (the other is zero)"
+        )
+    if isinstance(h["k"], bool):
+        raise ParameterError(f"{where}.k = {h['k']!r} is not an integer")
+    k = check_int(f"{where}.k", h["k"], lo=1, hi=MAX_HARMONIC)
+    cos = _matrix(f"{where}.cos", h["cos"], names, n) if "cos" in h else None
+    sin = _matrix(f"{where}.sin", h["sin"], names, n) if "sin" in h else None
+    return k, cos, sin
+
+
 def make_family(
     name: str,
     parameters: Mapping[str, float],
@@ -213,8 +248,9 @@ def make_family(
     *,
     source: str = "",
 ) -> SystemFamily:
-    """A :class:`SystemFamily` from the file's tables (``harmonics``: mappings with ``k``,
-    ``cos`` and optionally ``sin``), checked; the defaults must give a valid system.
+    """A :class:`SystemFamily` from the file's tables (``harmonics``: mappings with ``k`` and
+    ``cos`` or ``sin`` or both, the one left out zero), checked; the defaults must give a
+    valid system.
 
     Examples
     --------
@@ -226,23 +262,13 @@ def make_family(
     params = _parameters(parameters)
     names = tuple(params)
     a0 = _matrix("system.A0", A0, names)
-    hs: list[tuple[int, Matrix, Matrix | None]] = []
+    hs: list[tuple[int, Matrix | None, Matrix | None]] = []
     if not isinstance(harmonics, Sequence) or isinstance(harmonics, str):
         raise ParameterError("system.harmonics must be a list of tables ([[system.harmonics]])")
     for i, h in enumerate(harmonics):
-        where = f"system.harmonics[{i}]"
-        if not isinstance(h, Mapping):
-            raise ParameterError(f"{where} must be a table with k, cos and optionally sin")
-        _unknown(h, _HARMONIC_KEYS, where + ".")
-        if "k" not in h or "cos" not in h:
-            raise ParameterError(f"{where} must give k (an integer >= 1) and cos (A_k)")
-        if isinstance(h["k"], bool):
-            raise ParameterError(f"{where}.k = {h['k']!r} is not an integer")
-        k = check_int(f"{where}.k", h["k"], lo=1)
+        k, cos, sin = _harmonic(f"system.harmonics[{i}]", h, names, len(a0))
         if k in [kk for kk, _, _ in hs]:
-            raise ParameterError(f"{where}.k = {k} repeats an earlier harmonic's k")
-        cos = _matrix(f"{where}.cos", h["cos"], names, len(a0))
-        sin = _matrix(f"{where}.sin", h["sin"], names, len(a0)) if "sin" in h else None
+            raise ParameterError(f"system.harmonics[{i}].k = {k} repeats an earlier harmonic's k")
         hs.append((k, cos, sin))
     s = None if S is None else _matrix("system.S", S, names, len(a0))
     family = SystemFamily(str(name), MappingProxyType(params), a0, tuple(hs), s, source)

@@ -83,6 +83,9 @@ def table_panel(ax: Any, r: BridgeReport) -> None:
         # matplotlib's wrap=True wraps at the figure's edge only when the text starts there;
         # wrapped here at a width that fits the page at this size
         note += "\n" + "\n".join(textwrap.wrap(listed, 190))
+    if r.file.stale_sources:
+        stale = "STALE source entries (keys the file does not give): "
+        note += "\n" + "\n".join(textwrap.wrap(stale + ", ".join(r.file.stale_sources), 190))
     ax.text(0.0, 0.02, note, fontsize=5, transform=ax.transAxes, va="bottom")
 
 

@@ -105,6 +105,7 @@ class BridgeReport:
         out = self.assessment.as_dict()
         out["mode"] = self.bridge.mode
         out["unsourced"] = list(self.file.unsourced)
+        out["stale_sources"] = list(self.file.stale_sources)
         out["danger_map"] = self.danger.as_dict(0)
         rows = [m.as_dict() for m in self.modes]
         for row, m, by in zip(rows, self.modes, self.by_model or [{}] * len(rows), strict=True):

@@ -115,6 +115,11 @@ def report_text(r: BridgeReport) -> str:
     rest = [k for k in r.file.unsourced if not any(k in m.bridge.unsourced for m in r.modes)]
     if rest:
         lines.append(f"UNSOURCED inputs of the synchrony model and the response: {', '.join(rest)}")
+    if r.file.stale_sources:
+        lines.append(
+            "STALE source entries (for keys the file does not give): "
+            + ", ".join(r.file.stale_sources)
+        )
     if r.response is not None:
         lines.append(r.response.format())
     return "\n".join(lines + _studies(r))

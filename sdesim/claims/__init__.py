@@ -6,6 +6,9 @@ value.
 
 - :mod:`~sdesim.claims.verdict`: the :class:`Claim` record, the outcomes, the report's
   sections and the step tolerance;
+- :mod:`~sdesim.claims.contract`: the contract every judge keeps: empty, NaN, infinite or
+  unsorted input, or an interval that misses its own estimate, is "not judged" with the
+  reason (:attr:`Claim.reason`), never "holds" (tests/sdesim/claims/test_contract.py);
 - :mod:`~sdesim.claims.method`: eq. (7)'s eps3, eq. (16)'s precision, eq. (17), n = 15;
 - :mod:`~sdesim.claims.fig2`: eta moves the curves (Fig. 2);
 - :mod:`~sdesim.claims.charts`: Figs. 3-5 (gamma > 1 at Omega/2, the tongues, the shading);

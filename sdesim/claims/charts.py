@@ -8,6 +8,18 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from sdesim.claims.contract import (
+    check,
+    count,
+    first,
+    floats,
+    not_judged,
+    number,
+    numbers,
+    rising,
+    same_size,
+    texts,
+)
 from sdesim.claims.verdict import (
     FAILS,
     FIGS345,
@@ -37,7 +49,22 @@ def less_stable_below_one(
     in the whole window, above every number).  Holds when b_crit there rises with gamma at
     every step (beyond :data:`~sdesim.claims.verdict.STEP_TOL`); in part when every gamma > 1
     needs more b than every gamma <= 1 (by more than the step tolerance) though not at every
-    step; not judged without gammas on both sides of 1."""
+    step; not judged without gammas on both sides of 1, on gammas not rising, on a b_crit
+    that is infinite or NaN at every gamma <= 1 (stable in the whole window there: nothing
+    to be less likely than), or one b_crit short of or beyond one a gamma."""
+    claim = (
+        f"Omega = {Omega:g}: for gamma > 1 the bridge is less likely to lose stability at "
+        "omega = Omega/2."
+    )
+    why = first(
+        number("Omega", Omega, low=0.0, strict=True),
+        numbers("gammas", gammas),
+        rising("gammas", gammas),
+        numbers("b_crit values", b_at_half, all_nan=True),
+        same_size("gammas and b_crit values", gammas, b_at_half),
+    )
+    if why:
+        return not_judged(claim, why, FIGS345)
     g, b = np.asarray(gammas, dtype=float), np.asarray(b_at_half, dtype=float)
     b_ = np.where(np.isfinite(b), b, np.inf)
     above = g > 1.0
@@ -45,11 +72,10 @@ def less_stable_below_one(
         f"{x:g}: {v:.4f}" if np.isfinite(v) else f"{x:g}: > 1"
         for x, v in zip(g[::2], b[::2], strict=True)
     )
-    claim = (
-        f"Omega = {Omega:g}: for gamma > 1 the bridge is less likely to lose stability at "
-        "omega = Omega/2."
-    )
     evidence = f"b_crit at omega = Omega/2 by gamma: {shown}."
+    if above.any() and not above.all() and np.isnan(b[~above]).all():
+        reason = ": no gamma <= 1 loses stability at Omega/2 inside the window"
+        return Claim(claim, NOT_JUDGED, evidence, reason, FIGS345)
     if not above.any() or above.all():
         return Claim(claim, NOT_JUDGED, evidence, ": no gammas on both sides of 1", FIGS345)
     if rises(b):
@@ -62,6 +88,20 @@ def less_stable_below_one(
     return Claim(claim, outcome, evidence, qualifier, FIGS345)
 
 
+def _tongues_refusal(
+    gammas: Sequence[float], dips: Sequence[Sequence[float]], window: float
+) -> str:
+    rows = [floats(r) for r in dips] if isinstance(dips, Sequence) else [None]
+    return first(
+        numbers("gammas", gammas, size=2),
+        check(gammas, lambda v: np.unique(v).size == v.size, "a gamma is repeated"),
+        "" if len(rows) == len(gammas) else "the dips are not one list a gamma",
+        "" if all(r is not None and r.ndim == 1 for r in rows) else "the dips are not lists",
+        first(*(numbers("dips", r) for r in rows if r is not None and r.ndim == 1 and r.size)),
+        number("window", window, low=0.0, strict=True),
+    )
+
+
 def tongue_positions(
     gammas: Sequence[float], dips: Sequence[Sequence[float]], window: float
 ) -> Claim:
@@ -71,11 +111,16 @@ def tongue_positions(
 
     Holds when, at the smallest gamma, each of :data:`NAMED_TONGUES` has a dip within
     :data:`TONGUE_TOL` and the number of dips grows (never falls) as gamma falls; in part when
-    some of them do; not judged when a named position lies beyond the window."""
+    some of them do; not judged when a named position lies beyond the window, on fewer than
+    two distinct gammas (nothing can appear as gamma falls), or on dips or a window that are
+    not finite numbers (the gammas are sorted here, their dips with them)."""
+    claim = "Tongues appear at omega / Omega = 1/2, 1, 2, ... as gamma falls."
+    why = _tongues_refusal(gammas, dips, window)
+    if why:
+        return not_judged(claim, why, FIGS345)
     order = np.argsort(gammas)
     g = np.asarray(gammas, dtype=float)[order]
     d = [np.asarray(dips[i], dtype=float) for i in order]
-    claim = "Tongues appear at omega / Omega = 1/2, 1, 2, ... as gamma falls."
     shown = "; ".join(
         f"gamma = {x:g}: " + (", ".join(f"{v:.3f}" for v in row) if row.size else "none")
         for x, row in zip(g, d, strict=True)
@@ -114,16 +159,38 @@ def tongue_positions(
     )
 
 
+def _returns_refusal(checked: int, stable: int, where: Sequence[str], charts: int) -> str:
+    why = first(
+        count("points checked", checked, 1),
+        count("charts", charts, 1),
+        count("stable points", stable, 0),
+        texts("places", where),
+    )
+    if why:
+        return why
+    if stable > checked:
+        return f"{stable} stable points of {checked} checked"
+    return "more places than stable points" if len(where) > stable else ""
+
+
 def stability_returns(checked: int, stable: int, where: Sequence[str], charts: int) -> Claim:
     """(not in the paper) 'The shaded region, from the transition curve up to b = 1, is all
     unstable': the charts shade from the first loss of stability in b to the window's top,
     which assumes that stability never returns above it.  ``checked`` grid points above the
     curves of ``charts`` charts were tested (:func:`sdesim.reproduce.curves.scan_above`) and
     ``stable`` of them were stable (at ``where``).  Holds when none was: one stable point
-    is stability that returns, which the shading would hide."""
-    return Claim(
+    is stability that returns, which the shading would hide.  Not judged on no point checked
+    or no chart (nothing was looked at), or on counts that contradict each other (more
+    stable points than checked ones, more places than stable points)."""
+    claim = (
         "Above the transition curve stability does not return: the charts' shading from the "
-        "curve to b = 1 is all unstable (Figs. 3-5).",
+        "curve to b = 1 is all unstable (Figs. 3-5)."
+    )
+    why = _returns_refusal(checked, stable, where, charts)
+    if why:
+        return not_judged(claim, why, FIGS345, in_paper=False)
+    return Claim(
+        claim,
         HOLDS if stable == 0 else FAILS,
         f"A second scan above the curve of the {charts} charts: of the {checked} points of the "
         "shading grid above the curve, those the determinant's sign does not prove unstable "

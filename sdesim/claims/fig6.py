@@ -15,6 +15,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sdesim.claims.contract import (
+    check,
+    first,
+    floats,
+    not_judged,
+    number,
+    numbers,
+    rising,
+    same_size,
+)
 from sdesim.claims.verdict import (
     FAILS,
     FIG6,
@@ -34,6 +44,10 @@ from sdesim.claims.verdict import (
 HALF_TOL = 0.03
 #: The band the worst case drifts into for 0.5 < gamma < 1, its ends as quoted for the paper.
 DRIFT_BAND = (0.54, 0.79)
+#: A gamma counts as "from ``start`` on" down to this below it: the grids are built as
+#: ``np.round(np.arange(...), 2)``, exact to rounding (1e-16), and 1e-12 is far below the
+#: grid's 0.1 spacing, so it admits ``start`` itself and nothing else.
+GAMMA_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -63,6 +77,8 @@ class BMinTrend:
     edge_step: np.ndarray
     peak: float
     rise: float
+    reason: str = ""
+    """Why the course cannot be judged ("" when it can): :func:`bmin_trend`'s refusal."""
 
     @property
     def falls_inside(self) -> int:
@@ -78,21 +94,38 @@ class BMinTrend:
         return int(np.sum(self.step > 0))
 
 
+def _trend_refusal(gammas: Sequence[float], bmin: Sequence[float], at_edge: Sequence[bool]) -> str:
+    return first(
+        numbers("gammas", gammas),
+        rising("gammas", gammas),
+        numbers("b_min values", bmin, all_nan=True),
+        same_size("gammas, b_min values and edge flags", gammas, bmin, at_edge),
+    )
+
+
 def bmin_trend(
     gammas: Sequence[float],
     bmin: Sequence[float],
     at_edge: Sequence[bool],
     start: float = 1.0,
 ) -> BMinTrend:
-    """:class:`BMinTrend` of b_min from gamma = ``start`` on."""
+    """:class:`BMinTrend` of b_min from gamma = ``start`` on (gammas rising).  Numbers that
+    cannot be judged (:mod:`~sdesim.claims.contract`: no gammas, gammas not rising, an
+    infinite b_min, lengths that differ, no b_min in the window from ``start`` on) give an
+    empty course with its ``reason``."""
+    nan = float("nan")
+    empty = np.zeros(0, dtype=int)
+    why = _trend_refusal(gammas, bmin, at_edge)
+    if why:
+        z = np.zeros(0)
+        return BMinTrend(start, z, z, empty.astype(bool), empty, empty.astype(bool), nan, nan, why)
     g = np.asarray(gammas, dtype=float)
-    sel = g >= start - 1e-12
+    sel = g >= start - GAMMA_TOL
     gs, bm = g[sel], np.asarray(bmin, dtype=float)[sel]
     edge = np.asarray(at_edge, dtype=bool)[sel]
     if gs.size == 0 or not np.isfinite(bm).any():
-        nan = float("nan")
-        empty = np.zeros(0, dtype=int)
-        return BMinTrend(start, gs, bm, edge, empty, empty.astype(bool), nan, nan)
+        why = f"no {'gamma' if gs.size == 0 else 'b_min in the window'} from gamma = {start:g} on"
+        return BMinTrend(start, gs, bm, edge, empty, empty.astype(bool), nan, nan, why)
     k = int(np.nanargmax(bm))
     return BMinTrend(
         start, gs, bm, edge, steps(bm), edge[:-1] | edge[1:], float(gs[k]), float(bm[k] - bm[0])
@@ -104,9 +137,13 @@ def bmin_falls_beyond_one(Omega: float, trend: BMinTrend) -> Claim:
     ``trend`` (:func:`bmin_trend` from gamma = 1).  Holds when b_min falls at every step
     beyond gamma = 1 and at least one fall lies inside the window; in part when it first rises
     beyond gamma = 1 (a peak above 1) and then falls, or falls only where the least b sits on
-    the window's edge; does not hold when it never falls."""
+    the window's edge; does not hold when it never falls.  Not judged on the trend's own
+    refusal (:attr:`BMinTrend.reason`) or fewer than two gammas from 1 on."""
     t = trend
     claim = f"Omega = {Omega:g}: b_min falls for gamma > 1 (Fig. 6)."
+    why = first(number("Omega", Omega, low=0.0, strict=True), t.reason)
+    if why:
+        return not_judged(claim, why, FIG6)
     if t.gammas.size < 2:
         return Claim(claim, NOT_JUDGED, "fewer than two gammas >= 1.", ": no gamma > 1", FIG6)
     shown = [
@@ -144,16 +181,32 @@ def worst_case_drift(
     (:data:`DRIFT_BAND`, its ends as quoted, no widening).  Holds when every one lies in the
     band (inside the window); in part when some do; does not hold when none does (a least b on
     the window's edge is not in the band).  The band is not in the paper's text (an earlier
-    reading of Fig. 6 attributed it to the paper), so the claim is marked not in the paper."""
-    g, w = np.asarray(gammas, dtype=float), np.asarray(omega_at, dtype=float)
-    edge = np.asarray(at_edge, dtype=bool)
-    sel = (g > 0.5) & (g < 1.0)
+    reading of Fig. 6 attributed it to the paper), so the claim is marked not in the paper.
+
+    A NaN omega_at (no least b in the window) is not in the band; not judged when no gamma
+    lies in 0.5 < gamma < 1, when none of them has a least b, or on an infinite number or
+    lengths that differ."""
     claim = (
         f"Omega = {Omega:g}: for 0.5 < gamma < 1 the worst case lies at "
         f"{band[0]:.2f}-{band[1]:.2f} Omega."
     )
+    why = first(
+        number("Omega", Omega, low=0.0, strict=True),
+        numbers("band", band, size=2),
+        numbers("gammas", gammas),
+        numbers("omega_at values", omega_at, all_nan=True),
+        same_size("gammas, omega_at values and edge flags", gammas, omega_at, at_edge),
+    )
+    if why:
+        return not_judged(claim, why, FIG6, in_paper=False)
+    g, w = np.asarray(gammas, dtype=float), np.asarray(omega_at, dtype=float)
+    edge = np.asarray(at_edge, dtype=bool)
+    sel = (g > 0.5) & (g < 1.0)
     if not sel.any():
-        return Claim(claim, NOT_JUDGED, "no gamma with 0.5 < gamma < 1.", "", FIG6, in_paper=False)
+        reason = ": no gamma with 0.5 < gamma < 1"
+        return Claim(claim, NOT_JUDGED, "no gamma with 0.5 < gamma < 1.", reason, FIG6, False)
+    if np.isnan(w[sel]).all():
+        return not_judged(claim, "no least b in the window at 0.5 < gamma < 1", FIG6, False)
     r = w[sel] / Omega
     inside = (r >= band[0]) & (r <= band[1]) & ~edge[sel]
     n, k = int(inside.sum()), int(sel.sum())
@@ -173,6 +226,27 @@ def worst_case_drift(
     )
 
 
+def _at_half_refusal(
+    Omegas: Sequence[float],
+    gammas: Sequence[float],
+    omega_at: Sequence[Sequence[float]],
+    tol: float,
+) -> str:
+    why = first(
+        numbers("Omegas", Omegas),
+        check(Omegas, lambda v: v > 0, "an Omega is not above 0"),
+        numbers("gammas", gammas),
+        check(gammas, lambda v: np.any(v <= 0.5), "no gamma <= 0.5"),
+        number("tol", tol, low=0.0, strict=True),
+        numbers("omega_at table", omega_at, all_nan=True, ndim=2),
+    )
+    at = floats(omega_at)
+    if why or at is None or at.shape != (len(Omegas), len(gammas)):
+        return why or "the omega_at table is not one row an Omega, one column a gamma"
+    small = at[:, np.asarray(gammas, dtype=float) <= 0.5]
+    return "" if np.isfinite(small).all() else "an omega_at at gamma <= 0.5 is not a number"
+
+
 def worst_case_at_half(
     Omegas: Sequence[float],
     gammas: Sequence[float],
@@ -182,7 +256,14 @@ def worst_case_at_half(
     """'The worst case is omega = Omega/2': ``omega_at[i][j]`` is where the least b lies at
     ``Omegas[i]``, ``gammas[j]``.  Holds when omega_at / Omega is within ``tol``
     (:data:`HALF_TOL`) of 1/2 for every gamma <= 0.5 (the paper's regime of small phase noise)
-    at every Omega; in part when it is so at some Omegas only."""
+    at every Omega; in part when it is so at some Omegas only.  Not judged with no Omega, no
+    gamma <= 0.5, a table that is not one row an Omega and one column a gamma, an omega_at
+    at gamma <= 0.5 that is not a number (the least b located nowhere), or a tolerance that
+    is not positive."""
+    claim = "The worst case (least b_min) is at omega = Omega/2."
+    why = _at_half_refusal(Omegas, gammas, omega_at, tol)
+    if why:
+        return not_judged(claim, why, FIG6)
     g = np.asarray(gammas, dtype=float)
     small = g <= 0.5
     lines, ok = [], []
@@ -202,7 +283,7 @@ def worst_case_at_half(
         outcome = PART if any(ok) else FAILS
         qualifier = f": at {sum(ok)} of {len(ok)} Omegas" if any(ok) else ""
     return Claim(
-        "The worst case (least b_min) is at omega = Omega/2.",
+        claim,
         outcome,
         "; ".join(lines) + " (Fig. 6 data).",
         qualifier,
@@ -215,7 +296,20 @@ def bmin_falls_with_Omega(
 ) -> Claim:
     """'b_min falls as Omega rises from 0.7 to 1.2': ``bmin[i][j]`` at ``Omegas[i]`` (rising),
     ``gammas[j]``; counts the gammas at which b_min falls (beyond
-    :data:`~sdesim.claims.verdict.STEP_TOL`) from each Omega to the next."""
+    :data:`~sdesim.claims.verdict.STEP_TOL`) from each Omega to the next.  Not judged on
+    fewer than two Omegas, Omegas not rising, no gammas, a table that is not one row an Omega
+    and one column a gamma, an infinite b_min or none at all."""
+    why = first(
+        numbers("Omegas", Omegas, size=2),
+        rising("Omegas", Omegas),
+        numbers("gammas", gammas),
+        numbers("b_min table", bmin, nan=True, ndim=2),
+    )
+    v = floats(bmin)
+    if not why and (v is None or v.shape != (len(Omegas), len(gammas))):
+        why = "the b_min table is not one row an Omega, one column a gamma"
+    if why:
+        return not_judged("b_min falls as Omega rises.", why, FIG6)
     bm = np.asarray(bmin, dtype=float)
     falls = np.array([bool(np.all(steps(bm[:, j]) < 0)) for j in range(bm.shape[1])])
     n, k = int(falls.sum()), falls.size
@@ -241,7 +335,22 @@ def bmin_rises_below_one(
 ) -> Claim:
     """'b_min rises with gamma for gamma < 1' (Fig. 6): at every step of the grid up to
     gamma = 1 (beyond :data:`~sdesim.claims.verdict.STEP_TOL`); in part when it rises overall
-    (first to last) but not at every step."""
+    (first to last) but not at every step.  Not judged on gammas not rising, fewer than two
+    gammas <= 1, an infinite b_min, no b_min in the window at gamma <= 1, or lengths that
+    differ."""
+    claim = f"Omega = {Omega:g}: b_min rises with gamma for gamma < 1 (Fig. 6)."
+    why = first(
+        number("Omega", Omega, low=0.0, strict=True),
+        numbers("gammas", gammas),
+        rising("gammas", gammas),
+        check(gammas, lambda v: np.sum(v <= 1.0) >= 2, "fewer than two gammas <= 1"),
+        numbers("b_min values", bmin, all_nan=True),
+        same_size("gammas, b_min values and edge flags", gammas, bmin, at_edge),
+    )
+    if not why and np.isnan(np.asarray(bmin, dtype=float)[np.asarray(gammas) <= 1.0]).all():
+        why = "no b_min in the window at gamma <= 1"
+    if why:
+        return not_judged(claim, why, FIG6)
     g, bm = np.asarray(gammas, dtype=float), np.asarray(bmin, dtype=float)
     edge = np.asarray(at_edge, dtype=bool)
     sel = g <= 1.0
@@ -258,7 +367,7 @@ def bmin_rises_below_one(
     peak = g[int(np.nanargmax(bm))]
     edges = [f"{x:g}" for x, e in zip(g, edge, strict=True) if e]
     return Claim(
-        f"Omega = {Omega:g}: b_min rises with gamma for gamma < 1 (Fig. 6).",
+        claim,
         outcome,
         f"b_min = {', '.join(f'{v:.4f}' for v in bm[::4])} at gamma = "
         f"{', '.join(f'{v:g}' for v in g[::4])}; its maximum is at gamma = {peak:g}; the least "
@@ -269,19 +378,39 @@ def bmin_rises_below_one(
 
 
 def gamma_restriction(
-    Omega: float, wide: BMinTrend, b_at_half: Sequence[float], omega_at_beyond: float
+    Omega: float,
+    wide: BMinTrend,
+    gammas: Sequence[float],
+    b_at_half: Sequence[float],
+    omega_at_beyond: float,
 ) -> Claim:
     """The paper deletes gamma > 1 ('0 < gamma < 1') because b_min falls there, against the
     observation that freer phases are safer.  ``wide`` is b_min's course from gamma = 1 on the
     wide window omega in [0, 4] (Fig. 6 (b), chosen here so that the tongue's fall is seen
-    away from the paper's edge omega = 2); ``b_at_half`` is b_crit at omega = Omega/2 over
-    the whole gamma grid; ``omega_at_beyond`` where the least b sits beyond b_min's peak
-    (omega/Omega).
+    away from the paper's edge omega = 2); ``b_at_half`` is b_crit at omega = Omega/2 at
+    ``gammas`` (rising: the whole gamma grid); ``omega_at_beyond`` where the least b sits
+    beyond b_min's peak (omega/Omega; NaN: only on the window's edge).
 
     Holds when b_min falls inside the wide window and b_crit at Omega/2 falls too (then the
     model contradicts the observation at the worst case itself); in part when b_min falls only
     because its least b leaves Omega/2 while b_crit at Omega/2 keeps rising at every step; does
-    not hold when b_min does not fall inside the wide window."""
+    not hold when b_min does not fall inside the wide window.  Not judged on the trend's own
+    refusal (:attr:`BMinTrend.reason`), gammas not rising, a b_crit that is infinite or NaN
+    at every gamma, or lengths that differ."""
+    claim = (
+        f"Omega = {Omega:g}: gamma > 1 must be excluded (0 < gamma < 1) because b_min falls there."
+    )
+    why = first(
+        number("Omega", Omega, low=0.0, strict=True),
+        wide.reason,
+        numbers("gammas", gammas, size=2),
+        rising("gammas", gammas),
+        numbers("b_crit values at Omega/2", b_at_half, nan=True),
+        same_size("gammas and b_crit values", gammas, b_at_half),
+        check(omega_at_beyond, lambda v: ~np.isinf(v), "omega_at beyond the peak is infinite"),
+    )
+    if why:
+        return not_judged(claim, why, FIG6)
     falls = wide.falls_inside > 0
     rises_at_half = rises(b_at_half)
     if not falls:
@@ -294,12 +423,16 @@ def gamma_restriction(
             ": the fall is real but away from Omega/2; at Omega/2 the model behaves as observed"
         )
     return Claim(
-        f"Omega = {Omega:g}: gamma > 1 must be excluded (0 < gamma < 1) because b_min falls there.",
+        claim,
         outcome,
         f"On omega in [0, 4] (Fig. 6 (b)) b_min {'falls' if falls else 'does not fall'} beyond "
         f"its peak at gamma = {wide.peak:g} ({wide.falls_inside} falls inside the window); b_crit "
         f"at omega = Omega/2 {'keeps rising' if rises_at_half else 'falls'} with gamma; beyond "
-        f"the peak the least b sits at omega / Omega = {omega_at_beyond:.3f}.",
+        f"the peak the least b sits at omega / Omega = {_at_text(omega_at_beyond)}.",
         qualifier,
         FIG6,
     )
+
+
+def _at_text(x: float) -> str:
+    return f"{x:.3f}" if np.isfinite(x) else "none (only on the window's edge)"

@@ -3,7 +3,8 @@
 Judges (the other modules of :mod:`sdesim.claims`) take measured numbers and return a
 :class:`Claim`; they never read another claim's verdict.  The outcomes are
 :data:`HOLDS`, :data:`PART` (holds in part), :data:`FAILS` (does not hold) and
-:data:`NOT_JUDGED` (the numbers given cannot decide it, e.g. no gamma > 1 among them).
+:data:`NOT_JUDGED` (the numbers given cannot decide it, e.g. no gamma > 1 among them: its
+qualifier says why, :attr:`Claim.reason`; :mod:`~sdesim.claims.contract` has the checks).
 """
 
 from __future__ import annotations
@@ -68,6 +69,12 @@ class Claim:
         """The claim as the report prints it ("(not in the paper)" in front where so)."""
         return self.claim if self.in_paper else f"(not in the paper) {self.claim}"
 
+    @property
+    def reason(self) -> str:
+        """Why the claim is not judged (its qualifier without the leading ": "); "" for a
+        judged claim."""
+        return self.qualifier.removeprefix(": ") if self.outcome == NOT_JUDGED else ""
+
     def row(self) -> str:
         """The claim's row of the report's Markdown table (a "|" in a cell escaped)."""
         cells = (c.replace("|", "\\|") for c in (self.text, self.verdict, self.evidence))
@@ -81,6 +88,7 @@ class Claim:
             "evidence": self.evidence,
             "section": self.section,
             "in_paper": self.in_paper,
+            "reason": self.reason,
         }
 
     def format(self) -> str:
@@ -102,7 +110,7 @@ def steps(values: Sequence[float] | np.ndarray, tol: float = STEP_TOL) -> np.nda
     v = np.asarray(values, dtype=float)
     a, b = v[:-1], v[1:]
     fa, fb = np.isfinite(a), np.isfinite(b)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", over="ignore"):
         d = np.where(fa & fb, b - a, 0.0)
     out = np.where(d > tol, 1, np.where(d < -tol, -1, 0))
     out = np.where(fa & ~fb, 1, out)

@@ -15,21 +15,23 @@ scheme: the damped flow over ``dt``, the kick ``(dt/2) b omega^2`` and the rotor
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any
 
 import jax
 
 from analytic._validate import ParameterError, check_positive, check_real
-from sdesim.driver.config import EnsembleConfig, make_config
+from sdesim.driver.config import EnsembleConfig, check_feasible, make_config
 from sdesim.driver.estimate import PointEstimate, estimate_points
 from sdesim.driver.looks import LookLoop
 from sdesim.driver.loops import Meter, SquareSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.points import Points, eq8_points
 from sdesim.driver.results import ForcedResponse, SimulationResult, forced, stable
-from sdesim.driver.runs import step_bias, variants
+from sdesim.driver.runs import variants
 from sdesim.driver.sequential import StoppingRule, make_rules
+from sdesim.driver.steps import StepPart, step_parts
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme, resolve
 
@@ -37,6 +39,12 @@ __all__ = [
     "simulate", "simulate_batch", "forced_response", "run_points", "run_ensemble", "ENSEMBLE",
     "forwarded",
 ]  # fmt: skip
+
+
+#: How many times a point whose window's transient holds its target or its verdict (stopped
+#: ``'window'``) runs again with ``t_end`` doubled: up to 8 times the time asked for, which
+#: shrinks a transient of gap ``g`` by ``e^{-7 g t_end / 2}`` more (docs/estimators.md).
+T_DOUBLINGS = 3
 
 
 def run_points(
@@ -48,28 +56,98 @@ def run_points(
     progress: bool,
     forced_eps3: float | None = None,
 ) -> tuple[SimulationResult, ...]:
-    """Every point's result: one program per scheme variant, each point's estimate look by
-    look, and for ``forced_eps3`` the forced response of eq. (6) too."""
-    started, meter = time.perf_counter(), Meter()
+    """Every point's result (:func:`_run_once`), and the points whose window's transient
+    stopped them run again over twice the time, up to :data:`T_DOUBLINGS` times, while the
+    window is the default one, the run fits and its time budget allows."""
+    clock = time.perf_counter()
+    out = list(_run_once(points, cfg, scheme, rules, progress, forced_eps3, clock))
+    asked = cfg.t_end
+    for _ in range(T_DOUBLINGS):
+        todo = [p for p, r in enumerate(out) if r.stopped_because == "window"]
+        if not todo or cfg.window is not None:
+            break
+        longer = cfg.replace(n_save=2 * cfg.n_save)
+        try:
+            check_feasible(longer, len(todo))
+        except ParameterError:
+            break
+        elapsed = time.perf_counter() - clock
+        if elapsed + 2 * max(out[p].runtime_s for p in todo) > rules[todo[0]].max_seconds:
+            break
+        again = _run_once(
+            points.take(todo), longer, scheme, tuple(rules[p] for p in todo), progress, None,
+            clock,
+        )  # fmt: skip
+        for p, r in zip(todo, again, strict=True):
+            out[p] = dataclasses.replace(r, t_end_asked=asked)
+        cfg = longer
+    return tuple(out)
+
+
+def _run_once(
+    points: Points,
+    cfg: EnsembleConfig,
+    scheme: str | Scheme,
+    rules: tuple[StoppingRule, ...],
+    progress: bool,
+    forced_eps3: float | None,
+    clock: float,
+) -> tuple[SimulationResult, ...]:
+    """Every point's result at ``cfg``'s time: one program per scheme variant, each point's
+    estimate look by look, and for ``forced_eps3`` the forced response of eq. (6) too
+    (``clock``: when the public call started, for its time budget)."""
+    started, meter = clock, Meter()
     runs: list[Any] = [None] * len(points)
     with jax.enable_x64(cfg.dtype == "float64"):
         for (sch, law), idx in variants(points, cfg, scheme).items():
-            sub = points.take(idx)
-            bias = step_bias(sub, cfg, sch, meter)
-            loop = LookLoop(tuple(rules[k] for k in idx), bias, started, meter, progress)
-            found = estimate_points(sub, cfg, sch, law, loop)
+            sub, own = points.take(idx), tuple(rules[k] for k in idx)
+            at, steps = _step_for_targets(sub, cfg, sch, law, own, meter)
+            loop = LookLoop(own, steps, started, meter, progress)
+            found = estimate_points(sub, at, sch, law, loop)
             responses: list[ForcedResponse | None] = [None] * len(idx)
             if forced_eps3 is not None:
                 sq = run_chunks(
-                    SquareSums(cfg, len(idx)), sub, cfg, sch, law, meter, progress=progress
+                    SquareSums(at, len(idx)), sub, at, sch, law, meter, progress=progress
                 )
-                responses = [forced(cfg.times, s, forced_eps3, cfg.paths) for s in sq]
+                responses = [forced(at.times, s, forced_eps3, at.paths) for s in sq]
             for k, p in enumerate(idx):
-                runs[p] = (found[k], sch, law, responses[k])
+                runs[p] = (at, found[k], sch, law, responses[k])
     runtime = time.perf_counter() - started
     return tuple(
-        _result(points, p, cfg, *runs[p], runtime=runtime, meter=meter) for p in range(len(points))
+        _result(points, p, *runs[p], runtime=runtime, meter=meter) for p in range(len(points))
     )
+
+
+#: A run to a precision keeps its step's part below this share of the half-width asked for
+#: (a fifth: then the step adds at most 20 % to the interval it must reach) ...
+STEP_SHARE = 0.2
+#: ... halving ``dt`` at most this many times (16 times the steps) to get there.
+DT_HALVINGS = 4
+
+
+def _step_for_targets(
+    points: Points,
+    cfg: EnsembleConfig,
+    sch: Scheme,
+    law: Noise | None,
+    rules: tuple[StoppingRule, ...],
+    meter: Meter,
+) -> tuple[EnsembleConfig, tuple[StepPart, ...]]:
+    """The settings the points run with, and their step parts: ``cfg``, or for a run to a
+    precision whose step's part exceeds :data:`STEP_SHARE` of its target, ``dt`` halved
+    until it does not (:data:`DT_HALVINGS` times at most, while the run fits)."""
+    steps = step_parts(points, cfg, sch, law, meter)
+    targets = [r.target_halfwidth for r in rules if r.target_halfwidth is not None]
+    for _ in range(DT_HALVINGS):
+        if not targets or max(s.value for s in steps) <= STEP_SHARE * min(targets):
+            break
+        finer = cfg.replace(dt=0.5 * cfg.dt, steps_per_save=2 * cfg.steps_per_save)
+        try:
+            check_feasible(finer, len(points))
+        except ParameterError:
+            break
+        cfg, steps = finer, step_parts(points, finer, sch, law, meter)
+    return cfg, steps
 
 
 def _result(

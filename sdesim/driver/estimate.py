@@ -15,7 +15,8 @@ import numpy as np
 from sdesim.driver.config import EnsembleConfig
 from sdesim.driver.looks import Look, LookLoop
 from sdesim.driver.points import Points
-from sdesim.driver.runs import CloningRun, PlainRun, choose_estimator, widen
+from sdesim.driver.runs import CloningRun, PlainRun, choose_estimator
+from sdesim.driver.steps import with_step
 from sdesim.estimators import GrowthRateEstimate, TailDiagnostics
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
@@ -64,7 +65,7 @@ def estimate_points(
         for p, f in enumerate(first):
             use, why[p] = choose_estimator(cfg.estimator, f.diagnostics, cfg)
             if use:
-                cloned[p] = (widen(f.estimate, float(loop.bias[p])), f.diagnostics, why[p])
+                cloned[p] = (with_step(f.estimate, loop.steps[p]), f.diagnostics, why[p])
             else:
                 plain.append(p)
         if plain:

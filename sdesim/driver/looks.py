@@ -19,7 +19,7 @@ import numpy as np
 
 from sdesim.driver.loops import Meter
 from sdesim.driver.points import Points
-from sdesim.driver.runs import Found, Run, widen
+from sdesim.driver.runs import Found, Run
 from sdesim.driver.sequential import (
     StoppingRule,
     decision_interval,
@@ -29,6 +29,7 @@ from sdesim.driver.sequential import (
     schedule,
     stop_reason,
 )
+from sdesim.driver.steps import StepPart, with_step
 from sdesim.estimators import GrowthRateEstimate
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
@@ -82,14 +83,14 @@ class LookLoop:
     ----------
     rules : one stopping rule a point (the budget, ``max_paths`` and ``max_seconds``, is
         common to them; the targets are not).
-    bias : shape ``(P,)``, each point's fixed step bias (gamma = 0), added to its intervals.
+    steps : each point's step part (:mod:`sdesim.driver.steps`), added to its intervals.
     clock : when the public call started (``time.perf_counter()``), for ``max_seconds``.
     meter : what the runs cost.
     progress : show the chunk bars.
     """
 
     rules: tuple[StoppingRule, ...]
-    bias: np.ndarray
+    steps: tuple[StepPart, ...]
     clock: float
     meter: Meter
     progress: bool
@@ -97,7 +98,9 @@ class LookLoop:
     def select(self, keep: list[int]) -> LookLoop:
         """The loop of the points ``keep`` alone."""
         return dataclasses.replace(
-            self, rules=tuple(self.rules[k] for k in keep), bias=self.bias[np.asarray(keep)]
+            self,
+            rules=tuple(self.rules[k] for k in keep),
+            steps=tuple(self.steps[k] for k in keep),
         )
 
     def run(
@@ -129,12 +132,12 @@ class LookLoop:
             per_path = run.last_s / max(1, run.paths - before)  # seconds per path added
             keep = []
             for k, p in enumerate(int(a) for a in active):
-                est = widen(found[k].estimate, float(self.bias[p]))
+                est = with_step(found[k].estimate, self.steps[p])
                 if self.rules[p].target_halfwidth is not None:
                     if look == 1:
                         pilots[p] = (est, run.paths)
                     est = precision_estimate(est, pilots[p][0], run.paths, pilots[p][1])
-                why = stop_reason(est, self.rules[p], planned, float(self.bias[p]))
+                why = stop_reason(est, self.rules[p], planned, self.steps[p].value)
                 ends[p] = (dataclasses.replace(found[k], estimate=est), run.paths, why, look)
                 if why is None:
                     keep.append(k)

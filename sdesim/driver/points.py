@@ -74,6 +74,19 @@ class Points:
         return np.asarray(self.params.Omega, dtype=float)
 
     @property
+    def trace(self) -> np.ndarray:
+        """Each point's ``tr A0`` where the state has two components, shape ``(P,)``, NaN
+        otherwise: the sum of the two Floquet exponents (the mean of ``tr A(t)`` over a period),
+        which fixes the form of ``E[Q]`` inside a tongue at gamma = 0
+        (:mod:`sdesim.periodic_fit`). Eq. (8): ``-eta``."""
+        if self.structure is None:
+            return -np.asarray(self.params.eta, dtype=float)
+        a0 = np.asarray(self.params.A0, dtype=float)
+        if a0.shape[-1] != 2:
+            return np.full(len(self), np.nan)
+        return np.asarray(np.trace(a0, axis1=-2, axis2=-1), dtype=float)
+
+    @property
     def independent(self) -> bool:
         """Whether the points run independent paths (their seeds differ)."""
         return bool(np.any(self.seed != self.seed[0]))

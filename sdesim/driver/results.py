@@ -88,11 +88,15 @@ class SimulationResult:
     path_steps : path-steps that call simulated (all points and runs).
     stopped_because : why the ensemble stopped (:data:`sdesim.driver.sequential.REASONS`):
         ``'paths'`` for a fixed ensemble; for a sequential one ``'target_halfwidth'``,
-        ``'decided'``, ``'systematic'`` (the interval's systematic part alone exceeds the
-        target), ``'max_paths'`` or ``'max_seconds'``. ``paths`` is then the paths it used.
+        ``'decided'``, ``'systematic'`` (the step's part alone exceeds the target),
+        ``'window'`` (the window's transient holds the target or the verdict, also after
+        ``t_end`` grew: :data:`sdesim.driver.api.T_DOUBLINGS`), ``'max_paths'`` or ``'max_seconds'``. ``paths`` is then the paths it used.
     looks : looks the sequential rule took (1 for a fixed ensemble).
     system : a linear system's run (:func:`sdesim.simulate_system`): its ``name``,
         ``dimension`` and ``parameters``; ``None`` for eq. (8)'s built-in path.
+    t_end_asked : where the window's transient held a sequential run (``'window'``), the
+        ``t_end`` asked for, which the run doubled (``t_end`` is the time it ran); else
+        ``None``.
     decision : for ``decide``: ``verdict`` ('stable', 'unstable', 'undecided'), its ``level``
         and ``interval`` (Bonferroni over ``looks_planned``), and for an undecided run
         ``paths_needed`` (extrapolated); else ``None``.
@@ -121,6 +125,7 @@ class SimulationResult:
     looks: int = field(repr=False, default=1)
     decision: dict | None = field(repr=False, default=None)
     system: dict[str, Any] | None = field(repr=False, default=None)
+    t_end_asked: float | None = field(repr=False, default=None)
 
     @property
     def half_width(self) -> float:
@@ -152,10 +157,12 @@ class SimulationResult:
             "window": list(e.window),
             "half_width": self.half_width,
             "systematic": e.systematic,
+            "error_budget": e.budget.as_dict(),
             "stopped_because": self.stopped_because,
             "looks": self.looks,
             "decision": self.decision,
             "population_bias": e.population_bias,
+            "t_end_asked": self.t_end_asked,
             **self.params,
             "paths": self.paths,
             "t_end": self.t_end,
@@ -188,9 +195,15 @@ class SimulationResult:
             f"  {self.paths} paths, T = {self.t_end:g}, dt = {self.dt:g}, scheme {self.scheme} "
             f"({self.variant}, {self.noise} noise), estimator {self.estimator} "
             f"({self.estimator_reason}), seed {self.seed}",
+            f"  {self.estimate.budget.format()}",
             f"  {self.runtime_s:.3g} s ({self.compile_s:.2g} s compiling), "
             f"{self.path_steps_per_s:.3g} path-steps/s",
         ]
+        if self.t_end_asked is not None:
+            lines.append(
+                f"  t_end grown from {self.t_end_asked:g} to {self.t_end:g}: the window's "
+                "transient held the interval"
+            )
         if self.stopped_because != "paths":
             lines.append(f"  sequential: stopped after {self.looks} look(s): {self._why_stopped()}")
         if self.forced is not None:
@@ -206,6 +219,10 @@ class SimulationResult:
             "systematic": (
                 f"the interval's systematic part {self.estimate.systematic:.3g} alone is wider "
                 "than the target: more paths cannot help (refine dt or lengthen t_end)"
+            ),
+            "window": (
+                f"the window's transient {self.estimate.budget.window:.3g} alone holds the "
+                "interval: more paths cannot help, a longer t_end would"
             ),
             "max_paths": f"the budget of {self.paths} paths ran out at half-width {hw:.3g}",
             "max_seconds": f"the time budget ran out at {self.paths} paths, half-width {hw:.3g}",

@@ -12,13 +12,12 @@ A *run* (:class:`Run`) holds one estimator's paths for a set of points and grows
   point's :class:`Found` at this look.
 
 :func:`choose_estimator` is the ``auto`` rule (plain unless its tail diagnostic fails), shared
-by :func:`sdesim.simulate` and :func:`sdesim.moment_spectrum`; :func:`step_bias` is the
-gamma = 0 step bias that the intervals carry.
+by :func:`sdesim.simulate` and :func:`sdesim.moment_spectrum` (the step's bias that the
+intervals carry is :mod:`sdesim.driver.steps`').
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -50,15 +49,10 @@ __all__ = [
     "CloningRun",
     "choose_estimator",
     "can_clone",
-    "step_bias",
-    "widen",
     "variants",
-    "BIAS_PATHS",
     "SMALL_POPULATIONS_OFFSET",
 ]
 
-#: Paths of the two short runs that measure the fourth-order step's bias at gamma = 0.
-BIAS_PATHS = 64
 #: Global path index where the small populations of the cloning groups start (the large ones
 #: start at 0), so the two sizes see independent noise.
 SMALL_POPULATIONS_OFFSET = 1 << 31
@@ -136,17 +130,25 @@ class PlainRun:
         stats, counts = run_chunks(self.acc, points, cfg, sch, law, meter, progress=progress)
         self.last_s = time.perf_counter() - started
         end = int(np.nonzero(window_mask(cfg.times, cfg.window))[0][-1])
+        trace = points.trace
         return [
-            self._found(stats[p], counts, end, _frequencies(points, p)) for p in range(len(points))
+            self._found(stats[p], counts, end, _frequencies(points, p), float(trace[p]))
+            for p in range(len(points))
         ]
 
     def _found(
-        self, stats: np.ndarray, counts: np.ndarray, end: int, freqs: tuple[float, ...]
+        self,
+        stats: np.ndarray,
+        counts: np.ndarray,
+        end: int,
+        freqs: tuple[float, ...],
+        trace: float,
     ) -> Found:
-        """One point's estimate from its per-batch statistics ``(B, T, 3)``."""
+        """One point's estimate from its per-batch statistics ``(B, T, 3)`` (``trace``: the
+        point's ``tr A0``, :attr:`~sdesim.driver.points.Points.trace`)."""
         cfg = self.cfg
         log_sum = stats[:, :, 0]
-        est = plain_estimate(cfg.times, log_sum, counts, cfg.window, freqs)
+        est = plain_estimate(cfg.times, log_sum, counts, cfg.window, freqs, trace=trace)
         tot = np.logaddexp.reduce(stats[:, end, :2], axis=0)
         diag = tail_diagnostics(tot[0], tot[1], float(stats[:, end, 2].max()), self.paths)
         with np.errstate(divide="ignore", invalid="ignore"):  # empty batches: -inf
@@ -234,38 +236,6 @@ def choose_estimator(
     if use and not can_clone(cfg):
         return False, why + "; too few paths for the cloning groups: plain kept"
     return use, why
-
-
-def step_bias(points: Points, cfg: EnsembleConfig, sch: Scheme, meter: Meter) -> np.ndarray:
-    """gamma = 0: the fourth-order step's own bias, to be added to each interval.
-
-    With a deterministic phase every path has the same growth rate and the paths differ only by
-    phi, so the spread over paths says almost nothing about the error: what is left is the
-    step's bias.  Two short plain runs on the same phases, at ``dt`` and ``dt / 2`` (common
-    random numbers cancel the rest), estimate it by step halving:
-    ``bias(h) ~ |r_h - r_{h/2}| 2^p / (2^p - 1)``, ``p`` the step's weak order.
-    """
-    if sch.noise_dim != 0:
-        return np.zeros(len(points))
-    small = cfg.replace(paths=min(cfg.paths, BIAS_PATHS), estimator="plain")
-    fine = small.replace(dt=0.5 * cfg.dt, steps_per_save=2 * cfg.steps_per_save)
-    coarse_r = PlainRun(small, points).run(points, sch, None, meter, False)
-    fine_r = PlainRun(fine, points).run(points, sch, None, meter, False)
-    gain = 2**sch.weak_order / (2**sch.weak_order - 1)
-    return np.array(
-        [
-            abs(c.estimate.rate - f.estimate.rate) * gain
-            for c, f in zip(coarse_r, fine_r, strict=True)
-        ]
-    )
-
-
-def widen(est: GrowthRateEstimate, bias: float) -> GrowthRateEstimate:
-    """The estimate with ``bias`` added to its interval and its systematic part."""
-    if bias == 0.0:
-        return est
-    lo, hi = est.ci95
-    return dataclasses.replace(est, ci95=(lo - bias, hi + bias), systematic=est.systematic + bias)
 
 
 def variants(points: Points, cfg: EnsembleConfig, scheme: str | Scheme) -> dict[Any, list[int]]:

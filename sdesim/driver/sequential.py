@@ -62,6 +62,7 @@ REASONS = (
     "target_halfwidth",
     "decided",
     "systematic",
+    "window",  # the window's transient alone holds the interval or the verdict: T must grow
     "max_paths",
     "max_seconds",
 )
@@ -160,9 +161,12 @@ def precision_estimate(
     standard error; at the first look the estimate is ``est`` itself.
     """
     se = first.stderr * math.sqrt(first_paths / paths)
-    half = stats.t.ppf(0.975, first.t_dof) * se + est.systematic
-    ci95 = (float(est.rate - half), float(est.rate + half))
-    return replace(est, ci95=ci95, stderr=float(se), dof=first.t_dof)
+    sampled = (
+        f"Stein's two-stage: t_0.975,{first.t_dof} times the first look's standard error "
+        f"scaled to {paths} paths"
+    )
+    budget = est.budget.with_part("sampling", stats.t.ppf(0.975, first.t_dof) * se, sampled)
+    return replace(est, stderr=float(se), dof=first.t_dof).with_budget(budget)
 
 
 def decision_interval(
@@ -194,19 +198,27 @@ def stop_reason(
     """Why a point stops at this look (``None``: it goes on while the budget allows; the
     loop says ``max_paths`` or ``max_seconds`` when it does not).
 
-    ``fixed`` is the part of the interval's systematic term that more paths cannot shrink
-    (the gamma = 0 step bias); the window's drift is re-estimated at every look, since a
-    drift found by chance fades as paths are added.
+    ``fixed`` is the step's part of the interval, which more paths cannot shrink; nor can
+    they shrink the window's part, the drift beyond its sampling band
+    (:func:`sdesim.budget.window_part`), which tends to the transient's own as the band
+    narrows. Where that part alone keeps the interval above the target, or holds zero for a
+    verdict, the point stops with ``'window'``, and the driver runs it again over a longer
+    time (:func:`sdesim.driver.api.run_points`).
     """
     if not rule.sequential:
         return "paths"
+    window = est.budget.window
     if rule.decide:
         lo, hi = decision_interval(est, looks, rule.alpha)
         if lo > 0 or hi < 0:
             return "decided"
+        if window > 0 and abs(est.rate) <= window + fixed:
+            return "window" if window >= fixed else "systematic"
     if rule.target_halfwidth is not None:
         if est.half_width <= rule.target_halfwidth:
             return "target_halfwidth"
         if fixed >= rule.target_halfwidth:
             return "systematic"
+        if window + fixed >= rule.target_halfwidth:
+            return "window"
     return None

@@ -110,6 +110,10 @@ class SpectrumResult:
             "Lambda_mc_ci95": [list(c) for c in self.Lambda_mc_ci95],
             "lyapunov": self.lyapunov,
             "lyapunov_ci95": list(self.lyapunov_ci95),
+            "error_budget": [e.budget.as_dict() for e in self.estimates],
+            "lyapunov_error_budget": (
+                None if self.lyapunov_estimate is None else self.lyapunov_estimate.budget.as_dict()
+            ),
             "method": [
                 {"analytic": m, "monte_carlo": e, "reason": why}
                 for m, e, why in zip(

@@ -116,7 +116,8 @@ def _restriction(Omega: float, wide: list[Any], half: list[float]) -> Claim:
         for r, g in zip(wide, FIG6_GAMMAS, strict=True)
         if g > trend.peak and not r.at_edge
     ]
-    return C.gamma_restriction(Omega, trend, half, max(beyond) if beyond else float("nan"))
+    at_beyond = max(beyond) if beyond else float("nan")
+    return C.gamma_restriction(Omega, trend, FIG6_GAMMAS, half, at_beyond)
 
 
 def tongue_claim(wide: list[Any]) -> Claim:
@@ -131,13 +132,14 @@ def tongue_claim(wide: list[Any]) -> Claim:
 
 
 def overlay_claim(mc: tuple[McFigureData, ...]) -> Claim:
-    """Every Monte Carlo point of the figures ``fig3_mc``-``fig5_mc`` against the hierarchy."""
+    """Every Monte Carlo point of the figures ``fig3_mc``-``fig5_mc`` (its estimate and its own
+    interval) against the hierarchy."""
     lines = [ln for d in mc for ln in d.lines]
-    z = [x for ln in lines for x in ln.z]
+    est = [r.growth_rate for ln in lines for r in ln.runs]
     lo = [r.ci95[0] for ln in lines for r in ln.runs]
     hi = [r.ci95[1] for ln in lines for r in ln.runs]
     a = [x for ln in lines for x in ln.analytic]
-    return C.mc_overlay(z, lo, hi, a, MC_GAMMAS, Z_LIMIT)
+    return C.mc_overlay(est, lo, hi, a, MC_GAMMAS, Z_LIMIT)
 
 
 def tail_claim(t: TailData) -> Claim:

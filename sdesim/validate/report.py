@@ -83,6 +83,8 @@ class PointCheck:
             )
         }
         out = {**self.params, **d}
+        if self.result is not None:
+            out["error_budget"] = self.result.estimate.budget.as_dict()
         if self.system is not None:
             out["system"] = self.system
         return out

@@ -12,6 +12,7 @@ from analytic import (
     hierarchy_matrix,
     spectral_abscissa,
 )
+from tests.conditioning import EPS, eigenvalue_rounding
 
 # docs/hierarchy.md, checked by an independent script (eta = 0.005, Omega = 1, n = 15).
 REFERENCE = [
@@ -65,14 +66,18 @@ def test_small_gamma_spurious_mode_is_not_reported():
 
 def test_spectral_convergence_in_n():
     # modes of order k are damped like k^2 gamma^2 / 2: the error falls faster than geometrically
-    exact = float(spectral_abscissa(0.005, 0.5, 0.3, 1.0, 0.5, 40))
-    errs = [
-        abs(float(spectral_abscissa(0.005, 0.5, 0.3, 1.0, 0.5, n)) - exact) for n in (2, 3, 4, 5, 6)
-    ]
-    assert all(e2 < 0.5 * e1 for e1, e2 in zip(errs, errs[1:], strict=False) if e1 > 1e-13)
-    assert float(spectral_abscissa(0.005, 0.5, 0.3, 1.0, 0.5, 15)) == pytest.approx(
-        exact, abs=1e-12
-    )
+    # until it meets rounding. Rounding: each abscissa within N eps kappa ||M||_2 of its exact
+    # value (tests/conditioning.py), 2.4e-11 at n = 40 (||M|| = 205, the k^2 gamma^2 / 2 of the
+    # top modes), 1.5e-12 at n = 15; seen about 1e-15 (4e-7 at n = 2, 4e-11 at n = 3).
+    p = (0.005, 0.5, 0.3, 1.0, 0.5)
+    exact = float(spectral_abscissa(*p, 40))
+    rounding = eigenvalue_rounding(hierarchy_matrix(*p, 40), "real")[1]
+    ns = (2, 3, 4, 5, 6, 15)
+    errs = [abs(float(spectral_abscissa(*p, n)) - exact) for n in ns]
+    floors = [rounding + eigenvalue_rounding(hierarchy_matrix(*p, n), "real")[1] for n in ns]
+    steps = zip(errs[:4], errs[1:5], floors[1:5], strict=True)  # n = 2 -> 3, ..., 5 -> 6
+    assert all(e2 <= max(0.5 * e1, floor) for e1, e2, floor in steps), (errs, floors)
+    assert errs[-1] <= floors[-1], (errs, floors)  # n = 15 is converged: to rounding
 
 
 @pytest.mark.parametrize("s", [0.5, 3.0])
@@ -99,6 +104,8 @@ def test_real_form_has_the_papers_spectrum():
         c = np.linalg.eigvals(hierarchy_matrix(*args, 6, form="complex"))
         d = np.abs(a[:, None] - c[None, :])
         i, j = linear_sum_assignment(d)
+        # each eigenvalue within N eps kappa ||M||_2 of exact (tests/conditioning.py): N = 39,
+        # kappa <= 2.1, ||M||_2 <= 32 here, so 3e-13 a side; 1.2e-13 seen
         assert d[i, j].max() < 1e-10
 
 
@@ -113,7 +120,14 @@ def test_block_determinant_sign_matches_dense():
         rng.uniform(0, 2, P),
     ]
     for n in (1, 3, 15):
-        dense = np.linalg.slogdet(hierarchy_matrix(*args, n))[0]
+        m = hierarchy_matrix(*args, n)
+        # a sign, so equal if rounding cannot reach it: each computed determinant is that of a
+        # matrix within c N eps ||M||_2 of M (backward-stable factorisations), and the sign of
+        # det is constant on a ball of radius sigma_min around M; at these points sigma_min /
+        # (N eps ||M||_2) >= 1.4e7, so no point lies within rounding of a stability boundary
+        sv = np.linalg.svd(m, compute_uv=False)
+        assert np.all(sv[:, -1] > 1e4 * m.shape[-1] * EPS * sv[:, 0])
+        dense = np.linalg.slogdet(m)[0]
         assert np.array_equal(determinant_sign(*args, n), dense)
 
 

@@ -21,6 +21,13 @@ BASE = dict(
 )
 
 
+# The identities below are scalar Python float arithmetic, a dozen correctly rounded (or
+# sub-ulp libm) operations of well-conditioned products and quotients: each side within ~10 eps
+# (2e-15) relative of exact, on any CPU. The rel = 1e-14 and 1e-13 tolerances leave >= 5x over
+# that worst case (and pytest.approx keeps its default abs = 1e-12 beside a rel, which decides
+# for the small b and eps's here).
+
+
 def test_b_is_eps2_over_eps1_and_omega_is_sqrt_eps1():
     m = SectionModel(**BASE)
     assert m.b == pytest.approx(m.eps2 / m.eps1, rel=1e-14)
@@ -42,7 +49,7 @@ def test_eps3_erratum_is_the_forcing_amplitude_not_eps1():
 def test_vertical_cables_are_a_simple_pendulum_with_no_parametric_term():
     m = SectionModel(**{**BASE, "theta0": math.pi / 2})
     assert m.omega**2 == pytest.approx(m.g / m.L1, rel=1e-12)
-    assert m.b == pytest.approx(0.0, abs=1e-15)
+    assert m.b == pytest.approx(0.0, abs=1e-15)  # cos(pi / 2) = 6e-17 times O(1) factors
 
 
 def test_b_eta_omega_do_not_change_when_every_mass_is_scaled():

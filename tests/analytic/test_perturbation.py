@@ -49,6 +49,8 @@ def test_averaged_rate_at_tuning_is_the_closed_form():
     eta, b, Omega, gamma = 0.005, 0.1, 1.0, 0.3
     g2 = gamma**2 / 2
     closed = 0.5 * (-(2 * eta + g2) + np.sqrt(g2**2 + 16 * (b * Omega / 8) ** 2))
+    # a few operations, the sum cancelling 0.055 against 0.067 (condition ~10): both sides
+    # within ~1e-14 relative of exact, so rel = 1e-12 is rounding with a wide margin
     assert averaged_growth_rate(eta, 0.5, b, Omega, gamma) == pytest.approx(closed, rel=1e-12)
     assert averaged_b_min(eta, Omega, 0.0) == pytest.approx(4 * eta / Omega)
 

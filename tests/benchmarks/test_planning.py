@@ -58,6 +58,8 @@ def test_bias_curve_exact_at_anchors_and_order_beyond():
     steps = (0.05, 0.1, 0.2, 0.5)
     curve = BiasCurve(steps, tuple(-c * h * h for h in steps))  # second order, negative
     for h in steps:
+        # at an anchor the log-log interpolation returns the value through log and exp: an ulp
+        # of |log b| ~ 10 in the exponent, 2e-15 relative (5e-15 seen); rel = 1e-12 leaves room
         assert curve(h) == pytest.approx(c * h * h, rel=1e-12)
     # below the anchors the asymptotic order carries on: c h^2 exactly for a pure power law
     assert curve(1e-4) == pytest.approx(c * 1e-8, rel=1e-9)
@@ -85,6 +87,7 @@ def test_plan_to_target_is_the_grid_optimum_and_keeps_its_promise():
     assert plan is not None
     assert plan.seconds == pytest.approx(_brute_force_target(bias, sigma, cost, tol, 1000, 5.0))
     assert plan.paths % PATH_UNIT == 0
+    # the plan meets tol exactly in exact arithmetic at best; its few roundings are ~1e-15
     assert plan.bias + MARGIN * plan.half_width <= tol * (1 + 1e-12)
     assert 5.0 / plan.dt == pytest.approx(round(5.0 / plan.dt))  # whole steps a save
 

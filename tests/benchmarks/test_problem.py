@@ -26,7 +26,7 @@ def test_batch_sums_both_shapes():
     q = np.arange(3 * 64, dtype=float).reshape(3, 64)
     s = batch_sums(q)
     assert s.shape == (BATCHES, 3)
-    assert s[0, 0] == q[0, 0] + q[0, 32]  # path i goes to batch i mod 32
+    assert s[0, 0] == q[0, 0] + q[0, 32]  # path i goes to batch i mod 32 (integers: exact)
     assert np.array_equal(batch_sums(s), s)  # already batch sums: unchanged
 
 

@@ -23,6 +23,8 @@ def test_euler_step_matrix_is_the_closed_form():
     psi = np.array([0.0, 1.0, 2.5])
     got = step_matrix("euler", ETA, omega, b, 1.0, 0.3, h, psi)
     want = np.array([[[1.0, h], [-h * omega**2 * (1 + b * np.cos(p)), 1 - ETA * h]] for p in psi])
+    # the same few operations in a possibly other order: entries within ~4 eps relative (0 seen);
+    # rtol = 1e-14 with atol = 1e-15 for the zero entries
     np.testing.assert_allclose(got, want, rtol=1e-14, atol=1e-15)
 
 

@@ -27,6 +27,9 @@ def test_jackknife_on_identical_batches_has_zero_width():
     t = np.linspace(0, 100, 101)
     ls = np.log(10.0) + 0.01 * t
     est = plain_estimate(t, np.tile(ls, (8, 1)), np.full(8, 10))
+    # identical batches: each group's slope is the same operations on the same numbers, bit for
+    # bit; only the jackknife's means of equal values round, by an ulp or two of the rate
+    # (ulp(0.01) = 1.7e-18), times t(7) sqrt(n - 1) ~ 6: ~2e-17 (1e-17 seen); abs = 1e-15 is 50x
     assert est.rate == pytest.approx(0.01) and est.half_width == pytest.approx(0.0, abs=1e-15)
     assert est.groups == 8 and est.window == (50.0, 100.0)
 

@@ -40,6 +40,8 @@ def test_a_path_depends_on_its_global_index_only():
             lambda i: noise.increments(noise.path_key(0, i), 2, 8, 0.1, (1.0,), jnp.float64)
         )(idx)
         b = noise.increments(noise.path_key(0, 130), 2, 8, 0.1, (1.0,), jnp.float64)
+    # exact by construction: a path's increments are the same elementwise operations on the
+    # bits of its own key; vmap over paths only adds lanes
     np.testing.assert_array_equal(np.asarray(a[30]), np.asarray(b))
 
 
@@ -48,7 +50,7 @@ def test_coarsen_sums_the_fine_increments_in_time_order():
     coarse = np.asarray(noise.coarsen(fine, 2, (0.5, 0.5)))
     flat = np.arange(16.0)
     want = flat.reshape(-1, 2).sum(axis=1).reshape(-1, 2)
-    np.testing.assert_array_equal(coarse, want)
+    np.testing.assert_array_equal(coarse, want)  # sums of small integers: exact
     assert coarse.shape == (4, 2)
 
 
@@ -86,6 +88,8 @@ def _three_point_draws(paths: int, draws: int, dim: int = 1, seed: int = 9) -> n
 def test_three_point_law_has_the_normal_moments_to_the_fifth():
     a, p = noise.THREE_POINT_A, noise.THREE_POINT_P
     # exact: variance 1, odd moments 0, fourth 3 to 3e-5 (the 16-bit threshold nearest 1/6)
+    # p is dyadic and 2 p exact; a = 1 / sqrt(2 p) is within 2 u of exact (two correctly
+    # rounded operations, u = eps / 2), a^2 within 5 u, times 2 p 6 u: 6.7e-16 of 1 (0.0 seen)
     assert abs(2 * p * a**2 - 1.0) < 1e-15
     assert abs(2 * p * a**4 - 3.0) < 1e-4
     xi = _three_point_draws(4096, 16).ravel()  # 262144 draws

@@ -45,6 +45,9 @@ def _fit(curves: np.ndarray):
 def test_the_floquet_form_gives_its_rate_where_the_log_fit_is_biased():
     curves = np.stack([_curve(p) for p in (0.3, 1.1, 2.0)])
     slopes, start = _fit(curves)
+    # exact on curves of the form: the rate is left with the fit's rounding, some 1e-14
+    # (periodic_fit.RESOLUTION's note; 7e-18 seen), below atol = 1e-13 (and assert_allclose's
+    # default rtol adds 1e-7 |RATE|)
     np.testing.assert_allclose(slopes, RATE, atol=1e-13)
     assert abs(start - RATE) > 1e3 * RESOLUTION  # the log fit's bias, the contrary
 
@@ -57,8 +60,8 @@ def test_the_floquet_form_gives_its_rate_where_the_log_fit_is_biased():
 def test_a_curve_of_another_form_is_left_to_the_log_fit(curve):
     slopes, _ = _fit(curve)
     assert slopes is None
-    _, _, periodic = window_slopes(T, np.atleast_2d(curve), MASK, harmonics(OMEGA, 0.0), True)
-    assert not periodic
+    fit = window_slopes(T, np.atleast_2d(curve), MASK, harmonics(OMEGA, 0.0), True)
+    assert not fit.periodic
 
 
 def test_a_window_with_too_few_points_per_coefficient_is_refused():
@@ -75,8 +78,42 @@ def test_an_ensemble_at_gamma_zero_holds_floquets_rate_at_its_resolution():
     point = (0.005, 0.3, 0.05, 0.7, 0.0)
     r = simulate(*point, paths=32, t_end=200.0, seed=3, progress=False, estimator="plain")
     exact = growth_rate(*point).growth_rate
+    # outside the tongue the multipliers are a complex pair, |mu|^2 = det = exp(-eta T): the
+    # rate is -eta for the flow and for the step (its damped flow has det exp(-eta h), its kick
+    # det 1). Left over: RK4's error in Floquet's det, 2.5e-14 here (truncation, the same on any
+    # CPU), and the fit's rounding, 1e-15: 1e-12 is both with room
     assert abs(r.growth_rate - exact) < 1e-12
     assert r.ci95[0] <= exact <= r.ci95[1] and r.half_width < 2 * RESOLUTION
     times, y = np.asarray(r.times), np.asarray(r.log_mean_q)
     freqs = dominant_frequencies(times, y, MASK, harmonics(0.7, 0.0))
     assert abs(least_squares_slope(times, y, MASK, freqs) - exact) > 1e-5
+
+
+def _tongue_curve(lam: float, s: float) -> np.ndarray:
+    """log of (P2): e^{lam t} A + e^{s t} B + e^{(2 s - lam) t} C, A, B, C of period 2 pi/OMEGA."""
+    a = 2.0 + 0.3 * np.cos(OMEGA * T + 0.4)
+    b = -0.8 + 0.2 * np.sin(2 * OMEGA * T)
+    c = 0.3 + 0.1 * np.cos(OMEGA * T)
+    return np.log(np.exp(lam * T) * a + np.exp(s * T) * b + np.exp((2 * s - lam) * T) * c)
+
+
+def test_inside_a_tongue_the_form_with_the_trace_gives_the_rate():
+    lam, s = -0.001, -0.005  # the gap lam - s is eta's size: the log fit's slope is off
+    y = np.stack([_tongue_curve(lam, s), _tongue_curve(lam, s) + 0.01])
+    freqs = dominant_frequencies(T, y[0], MASK, harmonics(OMEGA, 0.0))
+    start = float(least_squares_slope(T, y[0], MASK, freqs))
+    assert abs(start - lam) > 1e3 * RESOLUTION  # the contrary: the log fit's bias
+    assert periodic_slopes(T, y, MASK, OMEGA, freqs, start) is None  # (P1) does not hold
+    np.testing.assert_allclose(
+        periodic_slopes(T, y, MASK, OMEGA, freqs, start, trace=s), lam, atol=1e-12
+    )
+    # a trace that is not the system's leaves a residual: the form is refused
+    assert periodic_slopes(T, y, MASK, OMEGA, freqs, start, trace=s - 1e-3) is None
+
+
+def test_at_a_tongue_edge_of_eq8_the_run_holds_floquet():
+    # (0.005, 0.5, 0.019, 1.0) lies 5 % inside the first tongue's edge; its second exponent
+    # decays only eta faster, and the window's slope is off by 9e-6 (docs/estimators.md)
+    floquet = growth_rate(0.005, 0.5, 0.019, 1.0, 0.0).growth_rate
+    r = simulate(0.005, 0.5, 0.019, 1.0, 0.0, paths=32, t_end=400.0, progress=False)
+    assert r.ci95[0] <= floquet <= r.ci95[1] and r.estimate.budget.fit == RESOLUTION

@@ -24,6 +24,7 @@ def test_finite_and_deterministic_for_a_seed(p, seed):
     r2 = simulate(*p, **kw)
     assert np.isfinite(r1.growth_rate) and np.all(np.isfinite(r1.ci95))
     assert np.all(np.isfinite(r1.log_mean_q))
+    # exact by construction: the same program on the same inputs, twice
     assert r1.growth_rate == r2.growth_rate and r1.ci95 == r2.ci95
 
 

@@ -43,6 +43,8 @@ def test_complex_step_is_the_real_step_bit_for_bit():
 
         start = ((th, v, x, y), rotor.init(th, v, phi))
         (real, cplx), _ = jax.jit(lambda s: jax.lax.scan(both, s, xi))(start)
+    # exact by construction: rotor.step does these operations in this order on the real and
+    # imaginary parts (the complex arrays only hold them), in the same jitted program
     for got, want in zip((cplx.theta, cplx.dtheta, cplx.x, cplx.y), real, strict=True):
         np.testing.assert_array_equal(np.asarray(got), np.asarray(want))
 
@@ -57,6 +59,9 @@ def test_state_parts_rescale_and_wrap():
         assert (float(half.theta), float(half.dtheta)) == (1.5, -1.0) and half.z == s.z
         off = s._replace(z=s.z * (1 + 1e-9))
         back = rotor.wrap(off)
+        # |z| after wrap: x^2 + y^2 (2 u relative, u = eps / 2 = 1.1e-16), its rsqrt (half of
+        # that, and ~2 u of its own), the products (u) and abs (u): within ~6 u = 6.7e-16 of 1
+        # (0 seen)
         assert abs(abs(complex(back.z)) - 1.0) < 1e-15 and back.w == s.w
     with jax.enable_x64(False):
         assert rotor.init(jnp.float32(1.0), jnp.float32(0.0), jnp.float32(0.0)).w.dtype == (
@@ -73,4 +78,8 @@ def test_turn_is_exp_i_of_the_drift_and_the_jump():
         for xi in (-1.0, 0.0, 1.0):
             re, im = (float(t) for t in rotor.turn(c, jnp.float64(xi)))
             want = np.exp(1j * (1.1 * h + 0.7 * s * xi))
-            assert abs(complex(re, im) - want) < 1e-15
+            # worst case, u = eps / 2: each part of the turn carries its factors' cos and sin
+            # (2 u each), their products (2 u), the sum (u) and 1 + xi^2 jump_c (u), 8 u, so
+            # sqrt(2) 8 u = 1.3e-15 in modulus; want adds 2 u sqrt(2) and its angle's rounding:
+            # 1.6e-15 in all, under 2e-15 (0 seen)
+            assert abs(complex(re, im) - want) < 2e-15

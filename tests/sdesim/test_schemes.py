@@ -32,6 +32,9 @@ def test_damped_flow_is_the_matrix_exponential(eta, omega):
     with jax.enable_x64(True):
         got = np.array(damped_flow(jnp.float64(eta), jnp.float64(omega), 0.37)).reshape(2, 2)
     want = scipy.linalg.expm(0.37 * np.array([[0.0, 1.0], [-(omega**2), -eta]]))
+    # entries O(1), ||0.37 A|| <= 1.2: expm (Pade with scaling, backward error <= eps) and the
+    # closed form (a few roundings; its critical-damping limit at eta = 2 omega included) are
+    # each within ~10 eps of exact; 1e-14 + 1e-13 |want| leaves >= 20x (3e-16 seen)
     np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-14)
 
 
@@ -245,6 +248,8 @@ def test_rotor_turn_with_a_path_dependent_gamma():
         c = strang_3pt.with_gamma(strang_3pt.prepare(params, h), jnp.float64(0.0))
         s0 = strang_3pt.init(jnp.float64(1.0), jnp.float64(0.0), jnp.float64(0.4))
         s1 = strang_3pt.step(s0, c, jnp.array([1.0]), h)
+    # cos and sin of 0.4 and of Omega h (an ulp each), one complex product, arctan2 and the sum
+    # 0.4 + 1.1 h: within ~1e-15 of each other; 1e-14 leaves 10x
     assert abs(np.arctan2(float(s1.y), float(s1.x)) - (0.4 + 1.1 * h)) < 1e-14
 
 

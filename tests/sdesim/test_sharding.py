@@ -43,6 +43,8 @@ def single(tmp_path_factory) -> dict:
 
 
 def _assert_identical(ref: dict, got, layout: tuple[int, int]) -> None:
+    # exact by construction, the claim under test: each path's operations depend on its index
+    # alone, and its block's sums are pairwise adds in a fixed order (sdesim.driver.programs)
     assert tuple(got["layout"]) == layout
     assert set(ref) == set(got.files) - {"layout"}
     for name, value in ref.items():

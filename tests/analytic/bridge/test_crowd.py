@@ -26,6 +26,8 @@ def test_without_the_parametric_term_it_is_arups_formula_exactly():
         cm = replace(b.crowd_mode(), b_per_walker=0.0)
         f, zeta, M = cm.frequency_hz, cm.damping_ratio, cm.modal_mass_kg
         arup = 8 * math.pi * f * zeta * M / 300.0  # Dallard et al. (2001), p = 1/2
+        # closed forms of a handful of scalar operations: within ~1e-15 relative; and eta_eff
+        # there is eta minus the walkers' share of it, a cancellation to a few eps of eta
         assert combined_critical_pedestrians(cm, 0.1) == pytest.approx(arup, rel=1e-12)
         assert arup_critical_pedestrians(f, zeta, M) == pytest.approx(arup, rel=1e-12)
         # eta_eff vanishes there: the damping is all used up
@@ -109,6 +111,7 @@ def test_under_macdonalds_walkers_eq_8_takes_eq_w4s_damping_and_frequency():
         assert cm.omega_eff(n) == pytest.approx(2 * math.pi * w4.effective_frequency_hz(n))
     # with no parametric term the combined crowd is eq. (W4)'s root; with it, no larger
     n_w4 = w4.critical_crowd().critical_pedestrians
+    # exact by construction: with b = 0 the combined crowd is the walkers' own root, returned
     assert combined_critical_pedestrians(replace(cm, b_per_walker=0.0), 0.1) == n_w4
     assert combined_critical_pedestrians(cm, 0.1) <= n_w4 * (1 + 1e-9)
     # and not Arup's: the constant k of the same file gives another crowd (a contrary case)

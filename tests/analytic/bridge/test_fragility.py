@@ -84,3 +84,25 @@ def test_a_mode_without_a_known_shape_is_refused():
     other = replace(bf, modes=(replace(bf.modes[0], shape=None),))
     with pytest.raises(ParameterError, match=r"modes\[0\]\.shape"):
         read_fragility(other)
+
+
+@pytest.mark.parametrize(
+    "key,value,match",
+    [
+        ("G_n", 10**400, "too large for a float"),
+        ("G_n", -1.0, "outside the allowed range"),
+        ("alpha_rad", "pi", "is not a number"),
+        ("alpha_rad", 4.0, "outside the allowed range"),
+        ("gamma", 10**400, "too large for a float"),
+        ("pedestrian_k_sd_n_s_m", 10**400, "too large for a float"),
+        ("seed", 10**400, "too large for a float"),
+    ],
+)
+def test_the_synchrony_law_without_a_synchrony_table_is_checked(key, value, match):
+    from analytic.bridge.reader import bridge_file_from_dict
+
+    data = {k: v for k, v in read_bridge_file(NORTH).data.items() if k != "synchrony"}
+    bf = bridge_file_from_dict({**data, "fragility": {**data["fragility"], key: value}})
+    with pytest.raises(ParameterError, match=f"fragility.{key} = .*{match}") as err:
+        read_fragility(bf)
+    assert "\n" not in str(err.value) and len(str(err.value)) < 300

@@ -77,6 +77,7 @@ def test_the_critical_crowd_is_where_the_damping_of_w4_vanishes():
     k = -crowd.force.damping_n_s_m
     assert n == pytest.approx(arup_critical_pedestrians(1.0297, 0.00752, 113000.0, k), rel=1e-6)
     assert crowd.frequency_hz == pytest.approx(mode.effective_frequency_hz(n), rel=1e-12)
+    # exact by construction: the function returns this mode's critical_crowd() root
     assert macdonald_critical_pedestrians(1.0297, 0.00752, 113000.0) == n
 
 

@@ -57,3 +57,12 @@ def test_a_file_without_observed_onsets_has_no_rows():
     other = NORTH.parent.parent / "millennium.toml"
     assert observed_onsets(other) == {}
     assert onset_table([other]).rows == ()
+
+
+@pytest.mark.parametrize("value", ["1" * 401, "inf", "nan"])
+def test_an_onset_too_large_or_not_finite_is_refused(tmp_path, value):
+    f = _file(tmp_path, f"onset_stable_pedestrians = {value}\n")
+    with pytest.raises(ParameterError, match=r"modes\[0\]\.onset_stable_pedestrians") as err:
+        observed_onsets(f)
+    assert "\n" not in str(err.value) and len(str(err.value)) < 300
+    assert main([str(f)]) == 2

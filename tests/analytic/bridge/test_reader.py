@@ -127,3 +127,31 @@ def test_the_walker_model_and_the_walkers_laws_are_read():
     f = read_bridge_file(MODES)
     assert "walkers.mass_kg" in f.unsourced and f.defaults["walkers.mass_kg"] == 76.9
     assert f.defaults["crowd.walker_model"] == "constant-k"
+
+
+BIG = "1" * 401  # an integer far beyond a float's range (1.8e308)
+
+
+@pytest.mark.parametrize(
+    "edit,key",
+    [
+        (("width_m = 4.0", f"width_m = {BIG}"), "deck.width_m"),
+        (("span_m = 144.0", f"span_m = -{BIG}"), "modes[1].span_m"),
+        (("pedestrians = 161", f"pedestrians = {BIG}"), "modes[0].pedestrians"),
+        (("gammas = [0.1,", f"gammas = [{BIG}, 0.1,"), "analysis.gammas"),
+        (("[sources]\n", f"[walkers]\nmass_kg = {BIG}\n[sources]\n"), "walkers.mass_kg"),
+        (("name = ", f"g_m_per_s2 = {BIG}\nname = "), "g_m_per_s2"),
+        (("G_n = ", f"G_n = {BIG}\nold_G_n = "), "synchrony.G_n"),
+        (("sync_amplitude_mm = 10.0", f"sync_amplitude_mm = {BIG}"), "response.sync_amplitude"),
+        (("paths = 512", f"paths = {BIG}"), "response.paths"),
+    ],
+)
+def test_a_number_too_large_for_a_float_is_refused_naming_its_key(tmp_path, edit, key):
+    text = MODES.read_text()
+    assert edit[0] in text, edit[0]
+    f = tmp_path / "big.toml"
+    f.write_text(text.replace(*edit, 1).replace("old_G_n", "# old_G_n"))
+    with pytest.raises(ParameterError, match=key.replace("[", r"\[").replace("]", r"\]")) as err:
+        read_bridge_file(f)
+    msg = str(err.value)
+    assert "too large for a float" in msg and "\n" not in msg and len(msg) < 300, msg

@@ -78,3 +78,12 @@ def test_with_value_changes_one_key_and_copies():
     )
     assert with_value(bf.data, "g_m_per_s2", 9.8)["g_m_per_s2"] == 9.8
     assert math.isfinite(with_value(bf.data, "fragility.seed", 3)["fragility"]["seed"])
+
+
+@pytest.mark.parametrize("pair", [[0.005, 10**400], [-(10**400), 0.01], [0.005, math.inf]])
+def test_a_range_end_too_large_for_a_float_is_refused(pair):
+    bf = read_bridge_file(NORTH)
+    bad = bridge_file_from_dict({**bf.data, "sensitivity": {"modes[0].damping_ratio": pair}})
+    with pytest.raises(ParameterError, match=r"sensitivity\.modes\[0\]\.damping_ratio") as err:
+        input_ranges(bad)
+    assert "\n" not in str(err.value) and len(str(err.value)) < 300

@@ -6,8 +6,15 @@ from pathlib import Path
 import pytest
 
 import sdesim
-from analytic import read_bridge, read_bridge_file
-from analytic.bridge.sources import NO_ENTRY, SourceLog, Table, in_table_order, is_unsourced
+from analytic import ParameterError, read_bridge, read_bridge_file
+from analytic.bridge.sources import (
+    NO_ENTRY,
+    SourceLog,
+    Table,
+    in_table_order,
+    is_placeholder,
+    is_unsourced,
+)
 
 EXAMPLES = Path(sdesim.__file__).parent / "examples"
 
@@ -194,3 +201,93 @@ def test_is_unsourced_and_the_table_order():
         "t.a": "src",
         "t.b": "UNSOURCED: not in the file; the reader's default 2 (why)",
     }
+
+
+@pytest.mark.parametrize(
+    "entry",
+    ['""', '"   "', '"-"', '"--"', '"?"', '"0"', "0", "1.5", "false", "true", "1979-05-27"]
+    + ['"TBD"', '"n/a"', '"None"', '"todo."', '["Dallard et al. 2001"]', "[]"],
+)
+def test_a_blank_or_placeholder_source_is_unsourced(tmp_path, entry):
+    text = _all_sourced().replace('"crowd.alpha" = "a measurement"', f'"crowd.alpha" = {entry}')
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.unsourced == ("crowd.alpha",)
+    assert f.sources["crowd.alpha"].startswith("UNSOURCED: the source entry ")
+    assert "is a placeholder" in f.sources["crowd.alpha"] and f.stale_sources == ()
+
+
+@pytest.mark.parametrize(
+    "entry", ["Arup", "ref. [7]", "Dallard et al. 2001", "N/A-rated test, Arup 2000", "Zürich"]
+)
+def test_a_short_real_source_stays_a_source(tmp_path, entry):
+    text = _all_sourced().replace('"crowd.alpha" = "a measurement"', f'"crowd.alpha" = "{entry}"')
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.unsourced == () and f.sources["crowd.alpha"] == entry
+
+
+def test_is_placeholder():
+    for entry in ("", " \t ", "-", "—", "0", "2001", "?!", None, 0, 0.0, False, True, [], {}):
+        assert is_placeholder(entry) and is_unsourced(entry), repr(entry)
+    for entry in ("TBD", "tbd.", "(n/a)", "unknown", "FALSE", "none"):
+        assert is_placeholder(entry), entry
+    for entry in ("Arup", "UNSOURCED: a guess", "Strogatz et al. 2005", "k ~ 300 N s/m"):
+        assert not is_placeholder(entry), entry
+    assert is_unsourced("UNSOURCED: a guess") and not is_unsourced("Arup")
+
+
+def test_a_placeholder_in_a_modes_sources_is_unsourced_on_that_mode(tmp_path):
+    text = (EXAMPLES / "millennium.toml").read_text()
+    old = 'span_m = "Arup (Ingenia'
+    assert text.count(old) == 4
+    f = _file(tmp_path, text.replace(old, 'span_m = "-" # "Arup (Ingenia', 1))
+    bf = read_bridge_file(f)
+    assert "modes[0].span_m" in bf.unsourced and "modes[1].span_m" not in bf.unsourced
+    assert "modes[0].span_m" in bf.modes[0].unsourced
+
+
+def test_a_source_entry_for_a_key_the_file_does_not_give_is_stale(tmp_path):
+    # a typo of a key: the entry describes nothing; the key itself stays sourced
+    text = _all_sourced() + '"crowd.alpah" = "a measurement"\n"deck.spam_m" = "x"\n'
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.stale_sources == ("deck.spam_m", "crowd.alpah") and f.unsourced == ()
+    # a value removed, its entry kept: the default is unsourced and the entry stale
+    text = _all_sourced().replace("pedestrian_k_n_s_m = 300.0\n", "", 1)
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.stale_sources == ("crowd.pedestrian_k_n_s_m",)
+    assert f.unsourced == ("crowd.pedestrian_k_n_s_m",)
+    # a table is not a key; a run setting the file gives is (its entry is not stale)
+    text = _all_sourced() + '"deck" = "the deck"\n"response.paths" = "a choice"\n'
+    text = text.replace("[response]\n", "[response]\npaths = 64\n")
+    assert read_bridge_file(_file(tmp_path, text)).stale_sources == ("deck",)
+
+
+def test_a_fully_sourced_file_and_the_examples_have_no_stale_entries(tmp_path):
+    assert read_bridge_file(_file(tmp_path, _all_sourced())).stale_sources == ()
+    for f in [*EXAMPLES.glob("*.toml"), *EXAMPLES.glob("bridges/*.toml")]:
+        assert read_bridge_file(f).stale_sources == (), f
+
+
+def test_a_modes_stale_entry_is_named_with_its_mode(tmp_path):
+    text = (EXAMPLES / "millennium.toml").read_text()
+    old = "[modes.sources]\n"
+    f = _file(tmp_path, text.replace(old, old + 'onset_stable_pedestrians = "Arup"\n', 2))
+    assert read_bridge_file(f).stale_sources == (
+        "modes[0].onset_stable_pedestrians",
+        "modes[1].onset_stable_pedestrians",
+    )
+
+
+def test_unquoted_dotted_source_keys_are_read_under_their_full_key(tmp_path):
+    # [sources] deck.width_m = "..." is a sub-table in TOML: its entry is deck.width_m's
+    text = _all_sourced().replace('"deck.width_m" = "a measurement"', 'deck.width_m = "Arup"')
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.sources["deck.width_m"] == "Arup" and f.unsourced == () and f.stale_sources == ()
+    text = _all_sourced().replace('"deck.width_m" = "a measurement"', 'deck.width_n = "Arup"')
+    f = read_bridge_file(_file(tmp_path, text))
+    assert f.unsourced == ("deck.width_m",) and f.stale_sources == ("deck.width_n",)
+
+
+def test_sources_that_are_not_a_table_name_the_table(tmp_path):
+    text = 'sources = "Arup"\n' + SOURCED.replace("[sources]\n", "")
+    with pytest.raises(ParameterError, match=r"\[sources\] in the bridge file must be a table"):
+        read_bridge_file(_file(tmp_path, text))

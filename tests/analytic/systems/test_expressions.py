@@ -26,6 +26,9 @@ VALUES = {"w1": 0.5, "eta": 0.005, "b": 0.1}
     ],
 )
 def test_arithmetic_in_the_parameters(text, expected):
+    # at most a few correctly rounded operations (sqrt, and sin, cos, exp at 0 and pi / 2, within
+    # an ulp): within 2 ulp of the value; rel = 1e-15 is 4.5 eps, and pytest.approx's default
+    # abs = 1e-12 beside it makes the check 1e-12 for these O(1) values
     assert float(parse("system.A0[0][0]", text, NAMES)(VALUES)) == pytest.approx(
         expected, rel=1e-15
     )
@@ -114,3 +117,28 @@ def test_bad_arithmetic_is_a_clean_error(text, problem):
 def test_entries_that_are_neither_numbers_nor_strings(entry):
     with pytest.raises(ParameterError, match=r"system\.S\[0\]\[1\]"):
         parse("system.S[0][1]", entry, NAMES)
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [
+        10**400,
+        -(10**400),
+        "9" * 309,
+        "-" + "9" * 309,
+        "w1 * " + "1" * 320,
+        "sqrt(" + "7" * 390 + ")",
+    ],
+)
+def test_a_number_too_large_for_a_float_is_refused_before_evaluation(entry):
+    # a TOML integer or a literal inside a formula beyond 1.8e308: a ParameterError naming
+    # the entry, not an OverflowError
+    with pytest.raises(ParameterError, match="too large for a float") as err:
+        parse("system.A0[1][0]", entry, NAMES)
+    msg = str(err.value)
+    assert msg.startswith("system.A0[1][0] = ") and "\n" not in msg and len(msg) < 400
+
+
+@pytest.mark.parametrize("entry", [10**300, "9" * 300, "1" + "0" * 308])
+def test_a_large_number_a_float_holds_is_an_entry(entry):
+    assert float(parse("system.A0[1][0]", entry, NAMES)(VALUES)) == pytest.approx(float(entry))

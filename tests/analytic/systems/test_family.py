@@ -8,7 +8,7 @@ import pytest
 
 import analytic
 from analytic import ParameterError
-from analytic.systems import make_family, mathieu_system, read_system
+from analytic.systems import growth_rate, make_family, mathieu_system, read_system
 
 ROOT = Path(__file__).parents[3]
 EXAMPLES = ROOT / "sdesim" / "examples" / "systems"
@@ -40,6 +40,8 @@ def _write(tmp_path, text, name="sys.toml"):
 def test_the_shipped_mathieu_file_is_mathieu_system_with_its_defaults():
     fam = read_system(EXAMPLES / "mathieu.toml")
     s, ref = fam.system(), mathieu_system()
+    # exact by construction: the file's -w1**2 and -w1**2 * b are mathieu_system's -(w * w) and
+    # -(w * w * b), the same correctly rounded operations (w1 = 0.5: w1**2 = 0.25 exactly)
     np.testing.assert_array_equal(s.A0, ref.A0)
     assert s.harmonics == ref.harmonics
     np.testing.assert_array_equal(s.S, ref.S)
@@ -69,6 +71,8 @@ def test_overrides_values_and_stack_agree_with_single_systems():
     s = fam.system(b=0.3, r=-1.0)
     assert s.harmonics[0].cos[2, 1] == -0.3 and s.harmonics[0].cos[3, 0] == 0.3
     assert s.parameters["b"] == 0.3 and s.as_dict()["parameters"]["r"] == -1.0
+    # exact by construction: the file uses + - * ** alone, correctly rounded element by
+    # element (IEEE 754), so an array of b gives each single system's entries bit for bit
     st = fam.stack({"b": np.array([0.1, 0.3]), "Omega": 0.5})
     np.testing.assert_array_equal(st.cos[1, 0], fam.system(b=0.3, Omega=0.5).harmonics[0].cos)
     assert st.Omega.tolist() == [0.5, 0.5]
@@ -97,9 +101,16 @@ def test_the_footbridge_numbers_come_from_the_bridge_file():
     }
     for i, name in ((1, "centre span L1"), (2, "centre span L2")):
         mode = modes[name].crowd_mode()
+        # beta and Omega: the file holds their repr, so they read back to the digit (rel = 1e-12
+        # is mere slack). omega (and eta = 2 zeta omega) are not 2 pi f to rounding: the bridge
+        # reads omega back from the cable length L1 that brentq solves to xtol = rtol = 1e-12
+        # (analytic.bridge.modes), and |d log omega / d log L1| <= 1/2 (0.45 and 0.49 here), so
+        # they agree to 0.5 (1e-12 / L1 + 1e-12) (0.8e-12 and 1.8e-12; 1.6e-13 and 8e-14 seen)
+        # plus rounding
+        calibration = 0.5 * (1e-12 / modes[name].model.L1 + 1e-12) + 1e-14
         assert d[f"beta{i}"] == pytest.approx(mode.b_per_walker, rel=1e-12)
-        assert 2 * math.pi * d[f"f{i}"] == pytest.approx(mode.omega, rel=1e-12)
-        assert 4 * math.pi * d[f"f{i}"] * d[f"zeta{i}"] == pytest.approx(mode.eta, rel=1e-12)
+        assert 2 * math.pi * d[f"f{i}"] == pytest.approx(mode.omega, rel=calibration)
+        assert 4 * math.pi * d[f"f{i}"] * d[f"zeta{i}"] == pytest.approx(mode.eta, rel=calibration)
         assert d[f"M{i}"] == mode.modal_mass_kg and d["k"] == mode.k
         assert d["p"] == mode.participation
         assert d["Omega"] == pytest.approx(mode.Omega, rel=1e-12)
@@ -165,6 +176,25 @@ def test_the_footbridge_numbers_come_from_the_bridge_file():
         ("k = 1", "k = 1.5", r"system\.harmonics\[0\]\.k = 1\.5 is not an integer"),
         ("k = 1", "k = true", r"system\.harmonics\[0\]\.k = True is not an integer"),
         ("k = 1", "", r"system\.harmonics\[0\] must give k"),
+        ("k = 1", f"k = {'1' * 401}", r"system\.harmonics\[0\]\.k = 1111.*too large for a float"),
+        ("k = 1", "k = 1001", r"system\.harmonics\[0\]\.k = 1001 is outside .* \[1, 1000\]"),
+        (
+            "b = 0.1",
+            f"b = {'1' * 401}",
+            r"parameters\.b = 1111.* \(an integer of 401 digits\) is too",
+        ),
+        ("b = 0.1", f"b = -{'1' * 401}", r"parameters\.b = -1111.*too large for a float"),
+        ('["-w1**2", "-eta"]]', f'["-w1**2", {"9" * 401}]]', r"system\.A0\[1\]\[1\] = .*too large"),
+        (
+            '["-w1**2", "-eta"]]',
+            f'["-w1**2", "{"9" * 310}"]]',
+            r"system\.A0\[1\]\[1\] = .*too large",
+        ),
+        (
+            "S  = [[1, 0.5], [0.5, 1]]",
+            f"S = [[1, 0.5], [0.5, {'1' * 401}]]",
+            r"system\.S\[1\]\[1\] = .*too large for a float",
+        ),
         (
             'sin = [["0", "0"], ["0", "0"]]',
             'sin = [["0", "0"], ["0", "0"]]\n[[system.harmonics]]\nk = 1\ncos = [[0, 0], [0, 0]]',
@@ -203,3 +233,41 @@ def test_make_family_in_python_and_its_reports():
     assert "n = 1, harmonics k = 2" in f.format()
     with pytest.raises(ParameterError, match="must be a list of tables"):
         make_family("x", {"Omega": 1.0, "gamma": 0.0}, [[1]], "k = 1")
+
+
+def _one_harmonic(body):
+    head = MATHIEU.split("[[system.harmonics]]")[0]
+    return head + "[[system.harmonics]]\nk = 1\n" + body
+
+
+def test_cos_and_sin_are_each_optional(tmp_path):
+    A = '[["0", "0"], ["-w1**2 * b", "0"]]'
+    both = read_system(_write(tmp_path, _one_harmonic(f"cos = {A}\nsin = {A}\n")))
+    cos = read_system(_write(tmp_path, _one_harmonic(f"cos = {A}\n")))
+    sin = read_system(_write(tmp_path, _one_harmonic(f"sin = {A}\n")))
+    h = sin.system(b=0.2).harmonics[0]
+    np.testing.assert_array_equal(h.cos, np.zeros((2, 2)))
+    np.testing.assert_array_equal(h.sin, both.system(b=0.2).harmonics[0].sin)
+    np.testing.assert_array_equal(cos.system().harmonics[0].sin, np.zeros((2, 2)))
+    assert sin.harmonics[0][1] is None and cos.harmonics[0][2] is None
+    st = sin.stack({"b": np.array([0.1, 0.2])})
+    assert np.all(st.cos == 0) and st.sin[1, 0, 1, 0] == pytest.approx(-0.25 * 0.2)
+    # sin k psi is cos k psi a quarter turn on: under a uniform phase the rate is the same
+    rates = [growth_rate(f.system()).growth_rate for f in (cos, sin)]
+    assert rates[0] == pytest.approx(rates[1], rel=1e-9, abs=1e-12)
+    assert sin.as_dict()["harmonics"] == [1]
+
+
+def test_a_harmonic_with_neither_cos_nor_sin_is_refused(tmp_path):
+    with pytest.raises(ParameterError) as err:
+        read_system(_write(tmp_path, _one_harmonic("")))
+    msg = str(err.value)
+    assert msg.startswith("sys.toml: system.harmonics[0] (k = 1) gives neither cos")
+    assert "\n" not in msg
+    with pytest.raises(ParameterError, match=r"system\.harmonics\[0\] .* neither"):
+        make_family("x", {"Omega": 1.0, "gamma": 0.1}, [[-0.1]], [{"k": 1}])
+
+
+def test_a_harmonic_of_the_highest_order_is_read(tmp_path):
+    fam = read_system(_write(tmp_path, MATHIEU.replace("k = 1", "k = 1000")))
+    assert fam.system().harmonics[0].k == 1000

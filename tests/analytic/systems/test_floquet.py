@@ -72,6 +72,8 @@ def test_renormalisation_keeps_a_huge_multiplier_finite():
     z = 2 * np.pi / steps * 130.0
     R = 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24
     assert r.log_scale > 700 and np.all(np.isfinite(r.multipliers))
+    # 2000 renormalised steps, each rounding log|x| by ~eps: the rate is within ~2000 eps / 2 pi
+    # absolute, 3e-16 relative, of steps log(R) / (2 pi / 2); rel = 1e-12 is rounding's, with room
     assert r.growth_rate == pytest.approx(steps * np.log(R) / np.pi, rel=1e-12)
     assert r.growth_rate == pytest.approx(260.0, rel=5e-4)  # 2 x 130, to RK4 error z^4 / 120
 

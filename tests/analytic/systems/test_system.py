@@ -24,6 +24,9 @@ def test_matrix_broadcasts_over_psi_and_matches_the_definition():
     assert A.shape == (2, 2, 2, 2)
     want = np.array(A0) + np.cos(1.0) * np.array(A1) + np.cos(3.0) * np.eye(2)
     want[0, 1] += 2 * np.sin(3.0)
+    # nearly exact by construction: the same cos/sin of the same angles times the same
+    # coefficients, summed in the same order (0 seen); rtol = 1e-15 (4.5 eps) allows a libm
+    # that rounds the other way between the broadcast and the scalar call
     np.testing.assert_allclose(A[1, 0], want, rtol=1e-15)
     np.testing.assert_allclose(s.stack().matrix(psi.ravel())[0], A.reshape(4, 2, 2))
 
@@ -40,6 +43,8 @@ def test_defaults_and_read_only_arrays():
 def test_mathieu_system_is_eq8():
     s = mathieu_system(0.02, 0.3, 0.9, 0.8, 1.8)
     np.testing.assert_array_equal(s.A0, [[0, 1], [-0.09, -0.02]])
+    # -(0.3 * 0.3) is -0.09 exactly in float64, and -(0.3 * 0.3 * 0.9) the same single rounding
+    # as -0.09 * 0.9: exact by construction (rtol = 1e-15 is slack)
     np.testing.assert_allclose(s.harmonics[0].cos, [[0, 0], [-0.09 * 0.9, 0]], rtol=1e-15)
     np.testing.assert_array_equal(s.S, [[1, 0.5], [0.5, 1]])
     assert (s.Omega, s.gamma) == (0.8, 1.8)

@@ -98,6 +98,9 @@ def test_a_crowd_does_not_depend_on_the_others_or_the_padding():
     one = Crowds(**{k: v[1:2] if isinstance(v, np.ndarray) else v for k, v in c.__dict__.items()})
     peak3, amp3 = peak_accelerations(c, t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA)
     peak1, amp1 = peak_accelerations(one, t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA)
+    # exact on any one CPU: a crowd is a lane of the same elementwise operations, and its sum
+    # over walkers is XLA's row reduction over the same padded length, whose order follows that
+    # length and the vector width, not the number of crowds
     assert peak1[0] == peak3[1] and amp1[0] == amp3[1]
 
 

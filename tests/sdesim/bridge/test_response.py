@@ -48,6 +48,8 @@ def test_bridge_response_is_the_ensemble_in_millimetres():
         dt=0.02,
         progress=False,
     )
+    # the same ensemble (same seed, same coefficients: 0 seen), only the lever arm's product
+    # may round in another order, by an ulp or two: rtol = 1e-12 is that with room
     np.testing.assert_allclose(mm, 1000 * m.L1 * np.sin(m.theta0) * direct.rms_theta, rtol=1e-12)
 
 

@@ -13,6 +13,7 @@ from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
 def test_closed_form_of_the_published_parameters():
     m = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=30.0, C=16.0, sigma=0.63)
     p = 1 / (0.63 * math.sqrt(2 * math.pi))
+    # a dozen correctly rounded scalar operations a side: within ~1e-15 relative (0 seen)
     assert critical_pedestrians_theory(m) == pytest.approx(
         2 * 1.10e4 * math.sqrt(4.73e6 / 1.13e5) / (math.pi * 30 * 16 * p), rel=1e-12
     )

@@ -27,6 +27,8 @@ def test_an_uncoupled_crowd_stays_at_the_incoherent_order():
 def test_paths_do_not_depend_on_the_chunk():
     a = simulate_crowd(FAST, 30, paths=6, t_end_s=20.0, chunk=6)
     b = simulate_crowd(FAST, 30, paths=6, t_end_s=20.0, chunk=4)
+    # exact on any one CPU: a path's operations depend on its index alone (its sum over the
+    # walkers runs over the same length whatever the chunk)
     np.testing.assert_array_equal(a.amplitude, b.amplitude)
     np.testing.assert_array_equal(a.order, b.order)
 

@@ -62,3 +62,38 @@ def test_stability_returns():
     c = C.stability_returns(5000, 2, ["(1.3, 0.8)", "(1.31, 0.8)"], 18)
     assert c.outcome == "does not hold" and "(1.3, 0.8)" in c.evidence
     assert c.text.startswith("(not in the paper)")
+
+
+def test_less_stable_below_one_refuses_unsorted_and_unmeasured_numbers():
+    # gammas given falling with b_crit falling along them: the rise with gamma is the order's
+    c = C.less_stable_below_one(1.0, GAMMAS[::-1], (0.02 + GAMMAS / 5)[::-1])
+    assert c.outcome == "not judged" and "rising order" in c.reason
+    # stable in the whole window at every gamma: NaN rises to NaN, but nothing was compared
+    nan = np.full(len(GAMMAS), np.nan)
+    c = C.less_stable_below_one(1.0, GAMMAS, nan)
+    assert c.outcome == "not judged"
+    below = np.where(GAMMAS <= 1, np.nan, GAMMAS)
+    assert C.less_stable_below_one(1.0, GAMMAS, below).outcome == "not judged"
+    inf = np.where(GAMMAS > 1, np.inf, GAMMAS / 5)
+    assert C.less_stable_below_one(1.0, GAMMAS, inf).outcome == "not judged"
+    assert C.less_stable_below_one(1.0, GAMMAS, GAMMAS[:-1]).outcome == "not judged"
+
+
+def test_tongue_positions_refuse_nothing_and_repeats():
+    assert C.tongue_positions((), [], 4.0).reason == "no gammas"
+    assert C.tongue_positions((0.1,), [WIDE], 4.0).reason == "fewer than 2 gammas"
+    assert C.tongue_positions((0.1, 0.1), [WIDE, [0.5]], 4.0).reason == "a gamma is repeated"
+    c = C.tongue_positions((0.1, 0.5), [WIDE, [np.nan]], 4.0)
+    assert c.outcome == "not judged" and "dips hold NaN" in c.reason
+    # a NaN window made "the window is too narrow" False, and the judge went on
+    assert C.tongue_positions((0.1, 0.5), [WIDE, [0.5]], np.nan).outcome == "not judged"
+    assert C.tongue_positions((0.1, 0.5), [WIDE], 4.0).outcome == "not judged"
+
+
+def test_stability_returns_needs_points_checked():
+    # no point checked showed no return of stability, and main said "holds"
+    c = C.stability_returns(0, 0, [], 18)
+    assert c.outcome == "not judged" and "points checked = 0" in c.reason
+    assert C.stability_returns(5000, 0, [], 0).outcome == "not judged"
+    assert C.stability_returns(10, 11, [], 1).outcome == "not judged"
+    assert C.stability_returns(10, -1, [], 1).outcome == "not judged"

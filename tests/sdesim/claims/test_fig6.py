@@ -115,11 +115,84 @@ def test_gamma_restriction_reads_numbers():
     fall = np.where(GAMMAS <= 1.2, GAMMAS / 5, 0.24 - 0.1 * (GAMMAS - 1.2))
     wide = F.bmin_trend(GAMMAS, fall, INSIDE)
     rising_half, falling_half = 0.02 + GAMMAS / 5, np.where(GAMMAS <= 1.2, GAMMAS, 2.4 - GAMMAS)
-    assert F.gamma_restriction(1.0, wide, falling_half, 0.5).verdict.startswith("holds:")
-    assert F.gamma_restriction(1.0, wide, rising_half, 2.5).verdict.startswith("holds in part")
+    assert F.gamma_restriction(1.0, wide, GAMMAS, falling_half, 0.5).verdict.startswith("holds:")
+    part = F.gamma_restriction(1.0, wide, GAMMAS, rising_half, 2.5)
+    assert part.verdict.startswith("holds in part")
     # contrary input (issue 18): the 1e-9 dip; main read "holds:" off the fall claim's verdict
     # string and called the fall real
     dip = GAMMAS / 5
     dip[-1] = dip[-2] - 1e-9
     none = F.bmin_trend(GAMMAS, dip, INSIDE)
-    assert F.gamma_restriction(1.0, none, rising_half, 0.5).outcome == "does not hold"
+    assert F.gamma_restriction(1.0, none, GAMMAS, rising_half, 0.5).outcome == "does not hold"
+
+
+def test_gamma_restriction_refuses_unsorted_or_missing_numbers():
+    fall = np.where(GAMMAS <= 1.2, GAMMAS / 5, 0.24 - 0.1 * (GAMMAS - 1.2))
+    wide = F.bmin_trend(GAMMAS, fall, INSIDE)
+    falling_half = np.where(GAMMAS <= 1.2, GAMMAS, 2.4 - GAMMAS)
+    # b_crit at Omega/2 given in falling gamma order: its "fall" is the order's
+    c = F.gamma_restriction(1.0, wide, GAMMAS[::-1], falling_half[::-1], 0.5)
+    assert c.outcome == "not judged" and "rising order" in c.reason
+    nan = np.full(len(GAMMAS), np.nan)
+    assert F.gamma_restriction(1.0, wide, GAMMAS, nan, 0.5).outcome == "not judged"
+    unsorted = F.bmin_trend(GAMMAS[::-1], fall[::-1], INSIDE)
+    assert unsorted.reason and unsorted.step.size == 0
+    assert F.gamma_restriction(1.0, unsorted, GAMMAS, falling_half, 0.5).outcome == "not judged"
+    # NaN beyond the peak: every least b there on the window's edge
+    c = F.gamma_restriction(1.0, wide, GAMMAS, falling_half, np.nan)
+    assert c.outcome == "holds" and "none (only on the window's edge)" in c.evidence
+
+
+def test_bmin_falls_beyond_one_is_not_judged_on_nothing():
+    nan = np.full(len(GAMMAS), np.nan)
+    t = F.bmin_trend(GAMMAS, nan, INSIDE)
+    assert t.reason == "no b_min in the window from gamma = 1 on"
+    assert F.bmin_falls_beyond_one(1.0, t).outcome == "not judged"
+    fall = np.where(GAMMAS <= 1.0, GAMMAS / 5, 0.2 - 0.1 * (GAMMAS - 1.0))
+    inf = fall.copy()
+    inf[3] = np.inf
+    assert F.bmin_falls_beyond_one(1.0, F.bmin_trend(GAMMAS, inf, INSIDE)).outcome == ("not judged")
+    # b_min in falling gamma order rises along the list: refused, not read as a rise
+    c = F.bmin_falls_beyond_one(1.0, F.bmin_trend(GAMMAS[::-1], fall[::-1], INSIDE))
+    assert c.outcome == "not judged" and "rising order" in c.reason
+
+
+def test_worst_case_at_half_needs_omegas_and_small_gammas():
+    # on main np.all of nothing made both "holds"
+    assert F.worst_case_at_half((), GAMMAS, []).outcome == "not judged"
+    big = GAMMAS[GAMMAS > 0.5]
+    c = F.worst_case_at_half((1.0,), big, [np.full(len(big), 0.5)])
+    assert c.outcome == "not judged" and c.reason == "no gamma <= 0.5"
+    lost = np.where(GAMMAS <= 0.5, np.nan, 0.6)
+    assert F.worst_case_at_half((1.0,), GAMMAS, [lost]).outcome == "not judged"
+
+
+def test_worst_case_drift_without_a_least_b_is_not_judged():
+    nan = np.full(len(GAMMAS), np.nan)
+    c = F.worst_case_drift(1.0, GAMMAS, nan, INSIDE)
+    assert c.outcome == "not judged" and "no least b" in c.reason
+    at = np.where(GAMMAS <= 0.5, 0.5, 0.6)
+    at[(GAMMAS > 0.5) & (GAMMAS < 1.0)] = np.nan
+    assert F.worst_case_drift(1.0, GAMMAS, at, INSIDE).outcome == "not judged"
+    assert F.worst_case_drift(1.0, GAMMAS, at[:-1], INSIDE).outcome == "not judged"
+
+
+def test_bmin_falls_with_Omega_needs_rising_omegas_and_gammas():
+    bm = np.outer([3.0, 2.0, 1.0], GAMMAS)
+    # on main: no gammas gave 0 of 0 falls, "holds"
+    assert F.bmin_falls_with_Omega((0.7, 1.0, 1.2), [], np.zeros((3, 0))).outcome == ("not judged")
+    # Omegas in falling order, b_min falling along the list: it rises with Omega, and on
+    # main read as a fall ("holds")
+    c = F.bmin_falls_with_Omega((1.2, 1.0, 0.7), GAMMAS, bm)
+    assert c.outcome == "not judged" and "rising order" in c.reason
+    assert F.bmin_falls_with_Omega((0.7, 1.0, 1.2), GAMMAS, bm[:2]).outcome == "not judged"
+
+
+def test_bmin_rises_below_one_needs_two_gammas_below_one():
+    big = GAMMAS[GAMMAS > 1.0]
+    c = F.bmin_rises_below_one(1.0, big, big, [False] * len(big))
+    assert c.outcome == "not judged" and c.reason == "fewer than two gammas <= 1"
+    nan = np.full(len(GAMMAS), np.nan)
+    assert F.bmin_rises_below_one(1.0, GAMMAS, nan, INSIDE).outcome == "not judged"
+    c = F.bmin_rises_below_one(1.0, GAMMAS[::-1], 3 - GAMMAS[::-1], INSIDE)
+    assert c.outcome == "not judged" and "rising order" in c.reason

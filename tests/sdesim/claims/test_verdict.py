@@ -39,3 +39,12 @@ def test_steps_ignore_changes_within_the_tolerance_and_rank_nan_on_top():
     assert s.tolist() == [1, 0, -1, 1, 0, -1]
     # the tolerance is the report's resolution: a step of 2e-4 counts, 5e-5 does not
     assert V.steps([0.1, 0.1002, 0.10025]).tolist() == [1, 0]
+
+
+def test_a_claim_not_judged_carries_its_reason_and_the_keys_only_grow():
+    c = V.Claim("x", V.NOT_JUDGED, "ev", ": no gammas", V.FIG6)
+    assert c.reason == "no gammas" and c.verdict == "not judged: no gammas"
+    d = c.as_dict()
+    keys = ["claim", "outcome", "verdict", "evidence", "section", "in_paper"]
+    assert list(d)[: len(keys)] == keys and d["reason"] == "no gammas"
+    assert V.Claim("y", V.HOLDS, "e", ": at 3").reason == ""

@@ -34,6 +34,7 @@ TOP_KEYS = (
     "danger_map",
     "arup_critical_pedestrians",
     "unsourced",
+    "stale_sources",
     "mode",
     "modes",
 )
@@ -71,6 +72,7 @@ def test_bridge_json_is_the_reports_own(run_json, cheap_bridge, capsys, monkeypa
     assert mode["name"] == "lateral mode" and MODE_KEYS <= set(mode)  # a one-mode file: its deck
     assert {"estimate", "ci95", "holds"} <= set(mode["critical_pedestrians_mc"])
     assert d["response"]["linear_criterion"] and "crowd.pedestrian_k_n_s_m" in d["unsourced"]
+    assert d["stale_sources"] == []  # the example's entries are all for keys it gives
     # what the handler prints is the report's own as_dict (and the version and time of run)
     (report,) = made
     assert {k: v for k, v in d.items() if k not in ("version", "created")} == json.loads(
@@ -175,3 +177,24 @@ def test_bridge_study_flags_refuse_bad_values(flags, says, short_north, capsys):
     assert main(["bridge", str(short_north), "--no-check", *flags]) == 2
     err = capsys.readouterr().err
     assert says in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+def test_bridge_lists_stale_and_placeholder_sources(run_json, cheap_bridge, capsys, tmp_path):
+    f = tmp_path / "c.toml"  # one gamma, no Monte Carlo: the file's reading in a second
+    text = EXAMPLE.read_text().replace("gammas = [0.1, 0.2, 0.5, 1.0, 1.5, 2.0]", "gammas = [0.1]")
+    old = '"crowd.alpha" = '
+    assert old in text
+    text = text.replace(old, '"crowd.alpah" = "Chao et al."\n"crowd.alpha" = "-"\n"old" = ', 1)
+    f.write_text(text)
+    argv = ["bridge", str(f), "--no-response", "--no-check", "--no-synchrony"]
+    d = run_json(*argv, "--json")
+    assert d["stale_sources"] == ["crowd.alpah", "old"]
+    assert "crowd.alpha" in d["unsourced"] and "crowd.alpha" in d["modes"][0]["unsourced"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "STALE source entries (for keys the file does not give): crowd.alpah, old" in out
+    big = tmp_path / "big.toml"
+    big.write_text(text.replace("width_m = 4.0", "width_m = " + "1" * 401, 1))
+    assert main(["bridge", str(big)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "deck.width_m = 111111111111" in err and "too large" in err

@@ -68,6 +68,24 @@ def test_chart_and_bmin_on_two_named_parameters(run_json, tmp_path):
             "A0",
         ),
         ("name = 'x'\n[parameters\n", "TOML"),
+        pytest.param(
+            f"name = 'x'\n[parameters]\nOmega = 1.0\ngamma = 0.1\nw = {'1' * 401}\n[system]\n"
+            "A0 = [['0', '1'], ['-1', '0']]\n",
+            "parameters.w = 111111111111... (an integer of 401 digits) is too large for a float",
+            id="parameter-beyond-a-float",
+        ),
+        pytest.param(
+            "name = 'x'\n[parameters]\nOmega = 1.0\ngamma = 0.1\n[system]\n"
+            f"A0 = [['0', '1'], [{'1' * 401}, '0']]\n",
+            "system.A0[1][0] = '111111111111... (an integer of 401 digits)': is too large",
+            id="entry-beyond-a-float",
+        ),
+        pytest.param(
+            "name = 'x'\n[parameters]\nOmega = 1.0\ngamma = 0.1\n[system]\n"
+            "A0 = [['0', '1'], ['-1', '0']]\n[[system.harmonics]]\nk = 2\n",
+            "system.harmonics[0] (k = 2) gives neither cos (A_k) nor sin (B_k)",
+            id="harmonic-without-cos-or-sin",
+        ),
     ],
 )
 def test_bad_system_files_exit_2_with_one_line(tmp_path, capsys, text, match):

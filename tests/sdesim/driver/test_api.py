@@ -74,6 +74,8 @@ def test_chunk_size_does_not_change_the_result(estimator):
     kw = dict(paths=4096, t_end=20.0, estimator=estimator, seed=3, progress=False)
     a = simulate(ETA, 1.0, 0.3, 1.0, 1.0, chunk=512, **kw)
     b = simulate(ETA, 1.0, 0.3, 1.0, 1.0, chunk=4096, **kw)
+    # exact by construction: the same paths by the same operations, and the sums over paths
+    # are pairwise adds in a fixed order whatever the chunk (sdesim.driver.programs)
     np.testing.assert_array_equal(a.log_mean_q, b.log_mean_q)
     np.testing.assert_array_equal(a.group_log_mean_q, b.group_log_mean_q)
     assert a.growth_rate == b.growth_rate and a.ci95 == b.ci95
@@ -83,6 +85,8 @@ def test_batch_of_points_matches_single_runs():
     pts = [(ETA, 0.5, 0.1, 1.0, 0.5), (ETA, 1.0, 0.3, 1.0, 1.0), (ETA, 0.8, 0.2, 1.2, 0.3)]
     batch = simulate_batch(pts, paths=256, estimator="plain", **QUICK)
     one = simulate(*pts[1], paths=256, estimator="plain", **QUICK)
+    # equal bit for bit by construction (a point's paths and fixed-order sums do not see the
+    # other points; 0 seen), so any tolerance holds; rtol = 1e-12 merely tolerates less
     np.testing.assert_allclose(batch[1].log_mean_q, one.log_mean_q, rtol=1e-12)
     assert [r.params["omega"] for r in batch] == [0.5, 1.0, 0.8]
 
@@ -93,7 +97,8 @@ def test_batch_of_points_matches_single_runs():
 )
 def test_points_with_their_own_seeds_are_independent_single_runs(estimator, extra):
     # replications as one batch: point k with seed s_k is, bit for bit, the run of that point
-    # alone with seed s_k (and a sequential rule grows each replication on its own)
+    # alone with seed s_k (and a sequential rule grows each replication on its own): exact by
+    # construction, the same per-path operations and fixed-order sums
     p = (ETA, 0.5, 0.1, 1.0, 0.5)
     kw = dict(paths=640, t_end=40.0, estimator=estimator, progress=False, **extra)
     batch = simulate_batch([p] * 3, seed=[5, 6, 7], **kw)

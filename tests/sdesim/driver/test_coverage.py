@@ -1,202 +1,218 @@
-"""Coverage of the 95% intervals, and the sign verdict's error rate, over 1024 replications.
+"""Coverage of the 95% intervals at points drawn by a stated design, and the sign verdict's
+error rates; the reference is always the analytic half (Floquet, the hierarchy), never the
+step code the run uses, so the window's transient, the step's bias and the fit are all in
+what the interval must hold.
 
-Each case runs one point ``R = 1024`` times as ONE :func:`sdesim.simulate_batch` call: the
-point repeated, one seed a point (``seed = 0 .. R-1``), so the replications run independent
-paths, each bit for bit the run ``simulate(*point, seed=s)`` gives, and sequential rules grow
-each replication on its own. The reference is the scheme's exact discrete rate
-(:func:`sdesim.discrete.scheme_growth_rate`: the step's bias is out of the comparison), or
-Floquet's at gamma = 0 (the interval carries the step bias there itself).
+The design (:func:`design`, drawn once from :data:`DESIGN_SEED`; nobody picked a point):
+``interior``
+    8 points uniform over the box: ``log eta ~ U[log 0.005, log 0.05]``, ``omega ~ U[0.3, 1.2]``,
+    ``Omega ~ U[0.6, 2.2]``, ``b ~ U[0.02, 0.4]``, ``log gamma ~ U[log 0.05, log 0.8]``.
+``edge``
+    10 points within 2 % of a tongue's edge: ``(eta, Omega)`` as above, the tongue ``j`` = 1
+    or 2 at ``omega = j Omega / 2 (1 + U[-0.05, 0.05])``, gamma = 0 for the first four and as
+    above for the other six, and ``b = b_crit (1 + U[-0.02, 0.02])`` with ``b_crit`` the
+    analytic critical depth (:func:`analytic.critical_b`); a draw whose tongue is not reached
+    below b = 1 is drawn again. At gamma = 0 the paths differ only by their phases and the
+    run is slow (the fourth-order step), so those points run 32 replications of 64 paths, the
+    others 160 of 128: 1088 pooled.
+``heavy``
+    8 heavy-tailed points: ``eta ~ U[0.005, 0.02]``, ``omega ~ U[0.8, 1.6]``,
+    ``Omega ~ U[0.8, 1.2]``, ``b ~ U[0.5, 0.9]``, ``log gamma ~ U[log 0.05, log 0.3]``; 320
+    paths (the least that keeps the cloning groups' populations at 16), and the default
+    ``auto`` sends most of them to the cloning groups.
+``systems``
+    the coupled-oscillator example (sdesim/examples/systems) at its five points, any system's
+    path at its default step.
 
-Acceptance band (:func:`band`): a 95% interval must hold the reference in 954-990 of the 1024
-replications. For ``hits ~ Binomial(1024, p)`` this band fails a correct interval
-(``p = 0.95``) with probability 0.78%, a 92% interval with probability 90.8% and a 98% one
-with probability 99.7% (each tail <= 0.5%, from :mod:`scipy.stats`;
-:func:`test_the_band_has_its_size_and_power` recomputes them). Two-sided: an interval that is
-too wide fails as surely as one that is too narrow.
+Every point runs its replications (seeds ``0 .. R-1``) in ONE batch call of the class, each
+replication bit for bit its own run; T = 400 (window [200, 400]), dt = 0.05, the default
+scheme and estimator, 128 paths unless said. Each class pools at least 1000 replications
+(8 x 128, 4 x 32 + 6 x 160, 5 x 205): 31 points, 10 of them at an edge.
 
-The ensembles are small (32-512 paths, T = 200) so that each case costs tens of seconds; the
-window is the default second half, [100, 200]. Each case prints its count (``pytest -s``). What the window leaves (the transient from the
-initial state, and the slow oscillation of ``log E[Q]``) is not in any interval
-(docs/estimators.md), so each point was chosen where the exact moment recursion puts the
-window's slope within 2.3e-5 of the rate: at most 0.2 of the interval's standard error (the
-recursion's numbers are in each test).
+Acceptance (:func:`band`): the pooled hits must reach ``LOW``: for ``Binomial(n, 0.95)`` a
+correct interval falls below it with probability at most 0.5 % (the false alarm), an interval
+that holds the reference 92 % of the time with probability >= 90 % (the power;
+:func:`test_the_band_has_its_size_and_power` recomputes both). The band is one-sided: the
+window's and the step's parts are bounds, not estimates of a signed error, and at gamma = 0
+the Floquet form's interval is its resolution, so an honest class may hold its reference more
+often than 95 %; each class prints its count and its share of systematic parts (``pytest -s``).
 """
 
 from __future__ import annotations
 
+import functools
 import math
+from importlib.resources import files
 
 import numpy as np
 import pytest
 from scipy import stats
 
-from analytic import growth_rate
-from sdesim import simulate_batch
-from sdesim.discrete import scheme_growth_rate
+from analytic import critical_b, growth_rate, read_system
+from analytic.systems import growth_rate as system_growth_rate
+from sdesim import simulate_batch, simulate_systems
+from sdesim.budget import ErrorBudget
 from sdesim.driver.sequential import make_rules, precision_estimate, stop_reason
-from sdesim.estimators import GrowthRateEstimate, population_layout
-from sdesim.periodic_fit import RESOLUTION
+from sdesim.estimators import GrowthRateEstimate
+from sdesim.validate.points import read_points
 
-REPLICATIONS = 1024
 LEVEL = 0.95
-TAIL = 0.005  # each side of the band: a correct interval fails < 2 TAIL = 1% of the time
+TAIL = 0.005  # the band's one side: a correct interval fails < TAIL of the time
 #: Power of a coverage band: against an interval that holds the reference this often ...
 UNDER = 0.92
 #: ... the band must fail at least this often.
 POWER = 0.90
+#: The seed the design is drawn from (the test's own: changing it changes the points).
+DESIGN_SEED = 20261222
+#: Points a class and replications a point (8 x 128 = 1024 replications pooled).
+POINTS, REPLICATIONS = 8, 128
+RUN = dict(t_end=400.0, paths=128, progress=False)
+#: The edge class: its points, the first of them at gamma = 0, and their replications.
+EDGE_POINTS, EDGE_GAMMA_ZERO, EDGE_REPLICATIONS = 10, 4, (32, 160)
 
 pytestmark = pytest.mark.slow
 
 
-def band(n: int, level: float = LEVEL, tail: float = TAIL) -> tuple[int, int]:
-    """``(lo, hi)``: the widest band with ``P(X < lo) <= tail`` and ``P(X > hi) <= tail`` for
-    ``X ~ Binomial(n, level)`` (``ppf`` is the smallest ``k`` with ``cdf(k) >= tail``)."""
-    b = stats.binom(n, level)
-    return int(b.ppf(tail)), int(b.isf(tail))
+def band(n: int, level: float = LEVEL, tail: float = TAIL) -> int:
+    """The least count ``lo`` with ``P(X < lo) <= tail`` for ``X ~ Binomial(n, level)``."""
+    return int(stats.binom(n, level).ppf(tail))
 
 
-def fails(n: int, p: float, lo: int, hi: int) -> float:
-    """Probability that ``Binomial(n, p)`` falls outside ``[lo, hi]``."""
-    b = stats.binom(n, p)
-    return float(b.cdf(lo - 1) + b.sf(hi))
+def fails(n: int, p: float, lo: int) -> float:
+    """Probability that ``Binomial(n, p)`` falls below ``lo``."""
+    return float(stats.binom(n, p).cdf(lo - 1))
 
 
-LOW, HIGH = band(REPLICATIONS)
-
-
-@pytest.mark.parametrize("n", [REPLICATIONS, 4096])
+@pytest.mark.parametrize("n", [1024, 1025, 4096])
 def test_the_band_has_its_size_and_power(n):
-    lo, hi = band(n)
-    assert fails(n, LEVEL, lo, hi) < 2 * TAIL
-    assert fails(n, UNDER, lo, hi) >= POWER and fails(n, 0.98, lo, hi) >= POWER
-    # the band is the widest such: one more hit on either side breaks a tail's size
-    b = stats.binom(n, LEVEL)
-    assert b.cdf(lo) > TAIL and b.sf(hi - 1) > TAIL
-    if n == REPLICATIONS:
-        assert (lo, hi) == (954, 990)  # the docstring's band
+    lo = band(n)
+    assert fails(n, LEVEL, lo) <= TAIL and fails(n, UNDER, lo) >= POWER
+    assert stats.binom(n, LEVEL).cdf(lo) > TAIL  # the lowest such: one more breaks its size
 
 
-def test_the_band_rejects_the_old_200_seed_counts():
-    # contrary input: the old test accepted 182-198 of 200; the new band, scaled, does not
-    # pass 185 / 200 (92.5 %), the count the old figures showed for cloning and Chow-Robbins
-    assert not LOW <= round(185 / 200 * REPLICATIONS) <= HIGH
+def _log_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
+    return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
 
 
-def _replicate(point: tuple[float, ...], **options):
-    """The point ``REPLICATIONS`` times, seeds ``0 .. REPLICATIONS - 1``, in one call."""
-    return simulate_batch(
-        [point] * REPLICATIONS, seed=list(range(REPLICATIONS)), progress=False, **options
-    )
+def _interior(rng: np.random.Generator) -> tuple[float, ...]:
+    return (
+        _log_uniform(rng, 0.005, 0.05), rng.uniform(0.3, 1.2), rng.uniform(0.02, 0.4),
+        rng.uniform(0.6, 2.2), _log_uniform(rng, 0.05, 0.8),
+    )  # fmt: skip
 
 
-def _hits(results, reference: float) -> int:
-    """How many of the intervals hold ``reference`` (printed: the count behind the verdict)."""
-    hits = sum(r.ci95[0] <= reference <= r.ci95[1] for r in results)
-    print(f"held the reference in {hits} of {len(results)}")
+def _edge(rng: np.random.Generator, gamma_zero: bool) -> tuple[float, ...]:
+    while True:
+        eta, Omega = _log_uniform(rng, 0.005, 0.05), rng.uniform(0.6, 2.2)
+        omega = int(rng.integers(1, 3)) * Omega / 2 * (1 + rng.uniform(-0.05, 0.05))
+        gamma = 0.0 if gamma_zero else _log_uniform(rng, 0.05, 0.8)
+        b_crit = float(critical_b(eta, omega, Omega, gamma).b_crit[0])
+        if np.isfinite(b_crit):
+            return (eta, omega, b_crit * (1 + rng.uniform(-0.02, 0.02)), Omega, gamma)
+
+
+def _heavy(rng: np.random.Generator) -> tuple[float, ...]:
+    return (
+        rng.uniform(0.005, 0.02), rng.uniform(0.8, 1.6), rng.uniform(0.5, 0.9),
+        rng.uniform(0.8, 1.2), _log_uniform(rng, 0.05, 0.3),
+    )  # fmt: skip
+
+
+@functools.cache
+def design() -> dict[str, tuple[tuple[float, ...], ...]]:
+    """The drawn points of the eq. (8) classes (module docstring)."""
+    rng = np.random.default_rng(DESIGN_SEED)
+    return {
+        "interior": tuple(_interior(rng) for _ in range(POINTS)),
+        "edge": tuple(_edge(rng, k < EDGE_GAMMA_ZERO) for k in range(EDGE_POINTS)),
+        "heavy": tuple(_heavy(rng) for _ in range(POINTS)),
+    }
+
+
+def _count(results, references, label: str) -> int:
+    """Hits of the intervals on their references, printed with the systematic share."""
+    hits = sum(r.ci95[0] <= ref <= r.ci95[1] for r, ref in zip(results, references, strict=True))
+    share = np.mean([r.estimate.systematic / max(r.half_width, 1e-300) for r in results])
+    print(f"{label}: held the analytic rate in {hits} of {len(results)} (systematic parts "
+          f"{share:.0%} of the half-width on average)")  # fmt: skip
     return hits
 
 
-def _exact(point: tuple[float, ...]) -> float:
-    return scheme_growth_rate("default", *point, 0.05)
+def _replicate(points, replications: int, **options):
+    """Each point ``replications`` times (seeds ``0 ..``) in one batch, and the references."""
+    batch = [p for p in points for _ in range(replications)]
+    seeds = [s for _ in points for s in range(replications)]
+    res = simulate_batch(batch, seed=seeds, **{**RUN, **options})
+    refs = [growth_rate(*p).growth_rate for p in points]
+    return res, [r for r in refs for _ in range(replications)]
 
 
-def test_plain_interval_covers():
-    """Plain estimator, 32-batch jackknife: (0.05, 0.5, 0.25, 1, 0.1), in the principal
-    tongue (rate +0.00995). 256 paths: the effective sample size of the final weights is
-    112-151 in 3072 runs (``auto`` keeps the plain estimate: ESS >= 100); T = 200: the exact
-    window's slope is 1.4e-6 above the rate, against a standard error of 1.2e-4."""
-    point = (0.05, 0.5, 0.25, 1.0, 0.1)
-    res = _replicate(point, paths=256, t_end=200.0, estimator="plain")
-    assert all(r.estimator == "plain" for r in res)
-    hits = _hits(res, _exact(point))
-    assert LOW <= hits <= HIGH, hits
+@pytest.mark.parametrize("name", ["interior", "heavy"])
+def test_the_intervals_of_a_drawn_class_hold_the_analytic_rate(name):
+    paths = 320 if name == "heavy" else 128
+    res, refs = _replicate(design()[name], REPLICATIONS, paths=paths)
+    hits = _count(res, refs, name)
+    assert hits >= band(len(res)), hits
 
 
-def test_cloning_interval_covers_at_a_heavy_tailed_point():
-    """Cloning groups at (0.005, 1.5, 0.8, 1, 0.1), where the plain estimator's effective
-    sample size is a few paths. 320 paths in the default layout (``population_layout``): 4
-    groups of a population of 64 and one of 16, the smallest paths for which the default
-    keeps populations of :data:`~sdesim.estimators.MIN_SMALL` = 16, the size down to which
-    the ``1/M`` extrapolation was measured to leave no bias (0 +- 9e-5; at m = 8 it left
-    -4.2e-4 +- 1.3e-4 and 8 groups of 32 + 8 covered 94.1 %). T = 200: the exact window's
-    slope is 2.3e-5 below the rate, against a standard error of 4e-3."""
-    point = (0.005, 1.5, 0.8, 1.0, 0.1)
-    lay = population_layout(320)
-    assert (lay.groups, lay.large, lay.small) == (4, 64, 16)
-    res = _replicate(point, paths=320, t_end=200.0, estimator="robust")
-    assert all(r.estimate.groups == 4 for r in res)
-    hits = _hits(res, _exact(point))
-    assert LOW <= hits <= HIGH, hits
+def test_the_intervals_at_the_drawn_edges_hold_the_analytic_rate():
+    points = design()["edge"]
+    flat, flat_refs = _replicate(points[:EDGE_GAMMA_ZERO], EDGE_REPLICATIONS[0], paths=64)
+    noisy, noisy_refs = _replicate(points[EDGE_GAMMA_ZERO:], EDGE_REPLICATIONS[1])
+    _count(flat, flat_refs, "edge, gamma = 0")
+    hits = _count(flat + noisy, flat_refs + noisy_refs, "edge")
+    assert hits >= band(len(flat) + len(noisy)), hits
 
 
-#: Replications of the gamma = 0 case.  There the estimate is the Floquet form's fit of E[Q]
-#: (:mod:`sdesim.periodic_fit`), exact up to rounding, and its interval the fit's resolution
-#: (1e-9), not a sampling interval: every replication must hold the rate, so one miss fails
-#: the test.  The log fit it replaced held it 102 times in 128 (it fails this test for sure);
-#: an interval that missed 1 % of the time would fail it with probability 1 - 0.99^128 = 72 %.
-GAMMA_ZERO_REPLICATIONS = 128
-
-
-def test_gamma_zero_interval_holds_floquet():
-    """gamma = 0 at (0.005, 0.3, 0.05, 0.7, 0), outside the tongue: the Floquet multipliers
-    are complex with one modulus (rate -eta), E[Q] is exactly an exponential times a
-    trigonometric polynomial in Omega's harmonics and the rotation's, whatever the 32 phases
-    drawn; T = 200 as in the other cases."""
-    point = (0.005, 0.3, 0.05, 0.7, 0.0)
-    n = GAMMA_ZERO_REPLICATIONS
-    res = simulate_batch(
-        [point] * n, seed=list(range(n)), progress=False, paths=32, t_end=200.0, estimator="plain"
-    )
-    assert all(r.half_width < 2 * RESOLUTION for r in res)  # the Floquet form held every time
-    hits = _hits(res, growth_rate(*point).growth_rate)
-    assert hits == n, hits
-
-
-def test_precision_run_covers_after_stopping():
-    """A run to a precision (``target_halfwidth``) from 256 paths at the plain case's point,
-    looks at 256 and 512 paths. The target 2.3e-4 lies between the first look's half-widths
-    (about 2.5e-4) and the second's (1.8e-4), where the stopping look is most a matter of
-    chance: there the rule of Chow & Robbins (each look's own standard error) held the rate in
-    2905 of 3072 runs (94.6 %) while each look alone held it in 95.2-95.4 %; Stein's interval
-    (the first look's standard error, :func:`precision_estimate`) in 2929 (95.3 %)."""
-    point = (0.05, 0.5, 0.25, 1.0, 0.1)
-    res = _replicate(
-        point, paths=256, t_end=200.0, estimator="plain", target_halfwidth=2.3e-4, max_paths=512
-    )
-    assert {r.paths for r in res} == {256, 512}  # the stopping look varies: what the rule is about
-    assert all(r.half_width <= 2.3e-4 or r.stopped_because == "max_paths" for r in res)
-    hits = _hits(res, _exact(point))
-    assert LOW <= hits <= HIGH, hits
+def test_the_intervals_of_an_example_system_hold_the_hierarchy():
+    path = files("sdesim") / "examples" / "systems"
+    family = read_system(path / "coupled_oscillators.toml")
+    points = read_points(path / "coupled_oscillators_points.csv", family)
+    reps = -(-1000 // len(points))  # 205 a point: >= 1000 pooled
+    systems = [s for s in points for _ in range(reps)]
+    res = simulate_systems(systems, seed=[k for _ in points for k in range(reps)], **RUN)
+    refs = [system_growth_rate(s).growth_rate for s in points]
+    hits = _count(res, [r for r in refs for _ in range(reps)], "systems")
+    assert hits >= band(len(res)), hits
 
 
 #: A wrong-sign count above this fails the verdict's test: ``P(X > c) <= 1 %`` for
 #: ``X ~ Binomial(1024, 0.05)``, the rate the rule promises at most.
-WRONG_MAX = int(stats.binom(REPLICATIONS, 0.05).isf(0.01))
+WRONG_MAX = int(stats.binom(1024, 0.05).isf(0.01))
+#: An undecided count above this share fails the verdict's power: at rates at least
+#: :data:`FAR` half-widths from zero a rule that spends its looks well decides nearly always
+#: (undecided ~ 0 for normal estimates); a rule that answered "undecided" a fifth of the time
+#: exceeds it with probability > 99.99 %, and a correct one only with probability < 1e-6.
+UNDECIDED_MAX = 0.1
+#: How far from zero, in half-widths of the first look, the decided class's rates lie.
+FAR = 4.0
 
 
 def test_the_wrong_verdict_bound_has_its_size_and_power():
-    b = stats.binom(REPLICATIONS, 0.05)
+    b = stats.binom(1024, 0.05)
     assert WRONG_MAX == 68 and b.sf(WRONG_MAX) <= 0.01 < b.sf(WRONG_MAX - 1)
-    assert stats.binom(REPLICATIONS, 0.08).sf(WRONG_MAX) >= POWER  # 94.2 %
+    assert stats.binom(1024, 0.08).sf(WRONG_MAX) >= POWER  # 94.2 %
+    assert stats.binom(1024, 0.2).cdf(int(UNDECIDED_MAX * 1024)) < 1e-4
 
 
-def test_decide_wrong_sign_rate_is_within_its_bound():
-    """``decide`` at (0.05, 0.5, 0.2099, 1, 0.1), just stable: exact rate -2.06e-5, the
-    window's exact slope -1.6e-5, against standard errors of 2.4e-4 (64 paths) to 1.2e-4
-    (256): close enough to zero that the verdict is a test of the rule, not of the rate. The
-    rule promises at most 5 % wrong verdicts over its looks (Bonferroni over 3 looks, 64, 128
-    and 256 paths); a count above :data:`WRONG_MAX` = 68 of 1024 fails it (false alarm 0.86 %
-    for a rule at exactly 5 %, power 94.2 % against 8 %). The plain estimator's upper tail is
-    the heavy one at so few paths (at b = 0.21, just unstable: 4.4 % "unstable" against 0.7 %
-    "stable"), so a wrong verdict here is "unstable": the hard side. Without the Bonferroni
-    level (each look at 95 %) the same runs said "unstable" 9.2 % of the time."""
-    point = (0.05, 0.5, 0.2099, 1.0, 0.1)
-    assert _exact(point) < 0
-    res = _replicate(point, paths=64, t_end=200.0, estimator="plain", decide=True, max_paths=256)
-    assert all(r.decision["looks_planned"] == 3 for r in res)
-    wrong = sum(r.decision["verdict"] == "unstable" for r in res)
-    print(f"wrong verdicts: {wrong} of {len(res)}")
+def test_decide_is_right_and_decides_where_the_rate_is_far_from_zero():
+    """``decide`` on the interior class's points, 128 replications each (64 -> 256 paths, 3
+    looks): the wrong-sign count over all of them is bounded by :data:`WRONG_MAX`; on the
+    points whose analytic rate lies :data:`FAR` first-look half-widths or more from zero, the
+    undecided share by :data:`UNDECIDED_MAX`. A rule that always said "undecided" passes the
+    first bound and fails the second; one that guessed fails the first."""
+    res, refs_list = _replicate(
+        design()["interior"], REPLICATIONS, paths=64, decide=True, max_paths=256
+    )
+    refs = np.array(refs_list)
+    verdicts = np.array([r.decision["verdict"] for r in res])
+    wrong = int(np.sum((verdicts == "stable") & (refs > 0) | (verdicts == "unstable") & (refs < 0)))
+    first_half = np.array([r.decision["interval"][1] - r.decision["interval"][0] for r in res]) / 2
+    far = np.abs(refs) >= FAR * np.median(first_half)
+    undecided = float(np.mean(verdicts[far] == "undecided")) if far.any() else float("nan")
+    print(f"decide: {wrong} wrong of {len(res)}; undecided {undecided:.1%} of {far.sum()} far")
     assert wrong <= WRONG_MAX, wrong
+    assert far.sum() >= 128 and undecided <= UNDECIDED_MAX, (far.sum(), undecided)
 
 
 # ------------------------------------------------------------- the precision rule, exactly
@@ -214,9 +230,11 @@ def _own(x: np.ndarray) -> GrowthRateEstimate:
     """The cloning estimate of groups ``x``: mean, t interval over the groups."""
     k = len(x)
     se = float(x.std(ddof=1) / math.sqrt(k))
-    half = stats.t.ppf(0.975, k - 1) * se
+    budget = ErrorBudget(stats.t.ppf(0.975, k - 1) * se)
     m = float(x.mean())
-    return GrowthRateEstimate(m, (m - half, m + half), se, "robust", k, (0.0, 1.0))
+    return GrowthRateEstimate(m, (0.0, 0.0), se, "robust", k, (0.0, 1.0), budget).with_budget(
+        budget
+    )
 
 
 def _sequential_coverage(ratio: float, stein: bool, runs: int = 4096) -> float:
@@ -239,10 +257,9 @@ def _sequential_coverage(ratio: float, stein: bool, runs: int = 4096) -> float:
 
 @pytest.mark.parametrize("ratio", [1.0, 0.6, 0.4])
 def test_stein_precision_interval_covers_under_normal_theory(ratio):
-    lo, hi = band(4096)  # 3854-3926: false alarm 0.89 %, power > 99.99 % against 92.5 %
-    assert lo <= 4096 * _sequential_coverage(ratio, stein=True) <= hi
+    lo = band(4096)  # 3854: false alarm <= 0.5 %, power > 99.99 % against 92.5 %
+    assert lo <= 4096 * _sequential_coverage(ratio, stein=True)
 
 
 def test_own_error_stopping_undercovers_under_normal_theory():
-    lo, _ = band(4096)
-    assert 4096 * _sequential_coverage(0.6, stein=False) < lo
+    assert 4096 * _sequential_coverage(0.6, stein=False) < band(4096)

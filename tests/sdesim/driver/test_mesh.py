@@ -31,5 +31,9 @@ def test_options_change_no_number(monkeypatch, dtype, estimator):
     mesh.clear_cache()
     plain = simulate(ETA, 1.0, 0.3, 1.0, 1.0, **kw)
     mesh.clear_cache()
+    # exact by construction for these options: copy insertion only moves buffers, and the
+    # vector width (float64 only; no change on a CPU without 512-bit vectors) repacks the same
+    # elementwise IEEE operations, the sums over paths being pairwise adds in a fixed order
+    # (sdesim.driver.programs), not XLA's width-dependent reductions
     np.testing.assert_array_equal(tuned.log_mean_q, plain.log_mean_q)
     assert tuned.growth_rate == plain.growth_rate

@@ -12,18 +12,24 @@ from analytic.systems import growth_rate, mathieu_system, read_system
 from sdesim import simulate
 from sdesim.discrete import system_scheme_growth_rate
 from sdesim.systems import simulate_system, simulate_systems
+from tests.conditioning import path_rounding, slope_rounding
 
 QUICK = dict(progress=False, estimator="plain")
 
 
 def test_eq8_through_the_general_path_is_the_built_in_run():
-    # the same paths (same seed, same three-point noise), the same step: the curves agree to
-    # rounding and the intervals coincide
+    # the same paths (same seed, same three-point noise), the same step written twice (the
+    # system's expm flow, the rotor's closed form): the curves agree to the steps' rounding
+    # carried over 2000 steps, path_rounding = 4e-11 (9e-16 seen), the rates to the slope of
+    # that over the window (tests/conditioning.py), and the intervals coincide
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
     r = simulate_system(mathieu_system(*p), paths=512, t_end=100.0, seed=3, **QUICK)
     q = simulate(*p, paths=512, t_end=100.0, seed=3, **QUICK)
-    np.testing.assert_allclose(r.log_mean_q, q.log_mean_q, rtol=0, atol=1e-12)
-    assert abs(r.growth_rate - q.growth_rate) < 1e-12 and r.variant == q.variant == "strang-3pt"
+    curve = path_rounding(round(100.0 / 0.05))
+    window = r.estimate.window[1] - r.estimate.window[0]
+    np.testing.assert_allclose(r.log_mean_q, q.log_mean_q, rtol=0, atol=curve)
+    assert abs(r.growth_rate - q.growth_rate) <= slope_rounding(curve, window)
+    assert r.variant == q.variant == "strang-3pt"
     assert r.system["dimension"] == 2 and r.params["omega"] == 0.5
 
 
@@ -55,6 +61,8 @@ def test_chunks_do_not_change_a_systems_run():
     kw = dict(paths=1024, t_end=20.0, seed=5, **QUICK)
     a = simulate_system(system, chunk=256, **kw)
     b = simulate_system(system, chunk=1024, **kw)
+    # exact by construction: the same paths by the same operations, and the sums over paths
+    # are pairwise adds in a fixed order whatever the chunk (sdesim.driver.programs)
     np.testing.assert_array_equal(a.log_mean_q, b.log_mean_q)
 
 
@@ -63,6 +71,7 @@ def test_systems_with_their_own_seeds_are_their_single_runs():
     kw = dict(paths=256, t_end=30.0, **QUICK)
     batch = simulate_systems([system, system], seed=[4, 9], **kw)
     one = simulate_system(system, seed=9, **kw)
+    # exact by construction: a point's paths and their fixed-order sums do not see the others
     np.testing.assert_array_equal(batch[1].log_mean_q, one.log_mean_q)
 
 

@@ -11,6 +11,7 @@ from analytic._validate import ParameterError
 from analytic.systems import Harmonic, LinearSystem, growth_rate, mathieu_system
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.systems import resolve_system, system_points
+from tests.conditioning import recursion_rate_rounding
 
 
 @pytest.mark.parametrize(
@@ -19,10 +20,14 @@ from sdesim.systems import resolve_system, system_points
 def test_eq8_as_a_system_has_the_default_steps_exact_rate(point):
     # K^2 = 0 for eq. (8), so the system's step is the rotor step of sdesim.schemes; their exact
     # discrete rates (independent constructions: closed-form flow vs expm, 2x2 vs n-dim
-    # recursion) agree to rounding
-    a = system_scheme_growth_rate(mathieu_system(*point), 0.05)
-    b = scheme_growth_rate("default", *point, 0.05)
-    assert abs(a - b) < 1e-12
+    # recursion) agree to rounding: to the sum of the two rates' rounding bounds, each from the
+    # condition of its recursion matrix's spectral radius (tests/conditioning.py; 4e-12 to
+    # 1e-11 at these points, against differences of 4e-15 to 1e-13 seen)
+    a, da = recursion_rate_rounding(
+        lambda: system_scheme_growth_rate(mathieu_system(*point), 0.05), 0.05
+    )
+    b, db = recursion_rate_rounding(lambda: scheme_growth_rate("default", *point, 0.05), 0.05)
+    assert abs(a - b) <= da + db, (a - b, da + db)
 
 
 def _parametric_damping(gamma: float) -> LinearSystem:
@@ -54,9 +59,16 @@ def test_a_zero_harmonic_changes_nothing():
     )
     a, b = system_points(base).structure, system_points(padded).structure
     assert a.kick == b.kick and a.square == b.square == ()
-    ra = system_scheme_growth_rate(base, 0.05)
-    rb = system_scheme_growth_rate(padded, 0.05)
-    assert abs(ra - rb) < 1e-13
+    # Not bit for bit: the zero harmonic raises the phase degree, so S(psi) is sampled on 64
+    # angles instead of 32 and its Fourier coefficients (the spurious ones rounding-sized) come
+    # from other operations; the recursion matrices differ by ~20 eps in norm. The spectral
+    # radius rho moves by at most kappa ||dM|| (kappa = 2.1, the condition of the top eigenvalue
+    # of the 183 x 183 recursion matrix, separated from the next by 1.3e-4), and the rate
+    # log(rho) / dt by that over rho dt: each rate is within N eps kappa ||M|| / (rho dt) = 1.8e-12
+    # of exact (tests/conditioning.py). Seen: under 1e-13 on AVX-512, 1.42e-13 on AVX2.
+    ra, da = recursion_rate_rounding(lambda: system_scheme_growth_rate(base, 0.05), 0.05)
+    rb, db = recursion_rate_rounding(lambda: system_scheme_growth_rate(padded, 0.05), 0.05)
+    assert abs(ra - rb) <= da + db, (ra - rb, da + db)
 
 
 def test_the_recursion_approaches_the_hierarchy_for_eq8():

@@ -8,6 +8,7 @@ import numpy as np
 from analytic.systems import mathieu_system, moment_exponent, read_system
 from sdesim import moment_spectrum
 from sdesim.systems import system_spectrum
+from tests.conditioning import path_rounding, slope_rounding
 
 
 def test_eq8_spectrum_through_the_general_path():
@@ -15,7 +16,11 @@ def test_eq8_spectrum_through_the_general_path():
     kw = dict(p=(-1.0, 0.5, 2.0), paths=512, t_end=100.0, progress=False)
     a = system_spectrum(mathieu_system(*p), **kw)
     b = moment_spectrum(*p, **kw)
-    np.testing.assert_allclose(a.Lambda_mc, b.Lambda_mc, rtol=0, atol=1e-12)
+    # the same paths by the same step written twice: log E[Q^(p/2)] (|p / 2| <= 1) of the two
+    # agree to path_rounding over 2000 steps, each exponent to the slope of that over the
+    # default window, the second half (tests/conditioning.py: 2.5e-12; 5e-18 seen)
+    tol = slope_rounding(path_rounding(round(100.0 / 0.05)), 50.0)
+    np.testing.assert_allclose(a.Lambda_mc, b.Lambda_mc, rtol=0, atol=tol)
     assert a.Lambda[2] is not None and abs(a.Lambda[2] - b.Lambda[2]) < 1e-10
     assert a.system["dimension"] == 2 and a.as_dict()["system"]["name"]
 

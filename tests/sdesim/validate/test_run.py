@@ -2,6 +2,7 @@
 
 from analytic.systems import mathieu_system
 from sdesim.validate import validate
+from tests.conditioning import path_rounding, slope_rounding
 
 
 def test_agreeing_point_runs_to_its_precision():
@@ -17,5 +18,9 @@ def test_eq8_as_a_system_validates_like_the_built_in_point():
     (a,) = validate([p], **kw)
     (b,) = validate([mathieu_system(*p)], **kw)
     assert a.verdict == b.verdict == "agree"
-    assert abs(a.mc_rate - b.mc_rate) < 1e-12 and abs(a.analytic_rate - b.analytic_rate) < 1e-10
+    # the same paths by the same step written twice (tests/sdesim/systems/test_api.py): the
+    # rates agree to the slope of path_rounding over 6000 steps on the window, the second half
+    # (tests/conditioning.py: 2.5e-12; the plain estimator here, 0 seen)
+    tol = slope_rounding(path_rounding(round(300.0 / 0.05)), 150.0)
+    assert abs(a.mc_rate - b.mc_rate) <= tol and abs(a.analytic_rate - b.analytic_rate) < 1e-10
     assert b.as_dict()["system"]["dimension"] == 2 and "system" not in a.as_dict()
