@@ -213,7 +213,7 @@ def worst_case_drift(
     outcome = HOLDS if n == k else (PART if n else FAILS)
     qualifier = "" if n == k else f": at {n} of the {k} gammas"
     shown = ", ".join(
-        f"{x:g}: {v:.3f}{' (edge)' if e else ''}"
+        f"{x:g}: {v:.2f}{' (edge)' if e else ''}"
         for x, v, e in zip(g[sel], r, edge[sel], strict=True)
     )
     return Claim(
@@ -435,4 +435,7 @@ def gamma_restriction(
 
 
 def _at_text(x: float) -> str:
-    return f"{x:.3f}" if np.isfinite(x) else "none (only on the window's edge)"
+    """A least b's omega / Omega, to the two digits that do not move with the CPU: the least
+    b is a flat minimum in omega, located to about sqrt of the root-finder's tolerance (the
+    third digit moved between an AVX2 and an AVX-512 machine)."""
+    return f"{x:.2f}" if np.isfinite(x) else "none (only on the window's edge)"

@@ -183,11 +183,22 @@ def hierarchy_truncation(
     return Claim(
         claim,
         outcome,
-        f"Over {grid} points with gamma > 0 the n = 15 and n = 60 rates differ by at most "
-        f"{worst_gamma_positive:.2g} (tolerance {tol:.0e}). At gamma = 0, (0.005, 1.5, 0.8, 1), "
+        f"Over {grid} points with gamma > 0 the n = 15 and n = 60 rates differ by "
+        f"{_bound_text(worst_gamma_positive)} (tolerance {tol:.0e}). At gamma = 0, (0.005, 1.5, 0.8, 1), "
         f"the n = 15 matrix's largest real part is {raw15:+.4f} (n = 60: {raw60:+.4f}) while "
         f"Floquet gives {floquet:+.4f}: an eigenvector at the truncation edge, which the checked "
         "hierarchy sets aside.",
         qualifier,
         HIERARCHY,
     )
+
+
+#: Differences below this are rounding: the eigen-solves' own error (a few hundred eps times
+#: the matrices' norm, 1e-14 to 1e-13) depends on the CPU's vector width and summation order,
+#: so the report says "below" it rather than a number that changes from machine to machine.
+ROUNDING = 1e-12
+
+
+def _bound_text(x: float) -> str:
+    """``x`` in words: "less than 1e-12 (rounding)" below :data:`ROUNDING`, else its value."""
+    return f"less than {ROUNDING:.0e} (rounding)" if x < ROUNDING else f"at most {x:.2g}"

@@ -63,7 +63,8 @@ def estimate_points(
         first = pilot.run(points, sch, law, loop.meter, loop.progress)
         plain, why = [], {}
         for p, f in enumerate(first):
-            use, why[p] = choose_estimator(cfg.estimator, f.diagnostics, cfg)
+            exact = f.estimate.budget.fit > 0  # the Floquet form held
+            use, why[p] = choose_estimator(cfg.estimator, f.diagnostics, cfg, exact)
             if use:
                 cloned[p] = (with_step(f.estimate, loop.steps[p]), f.diagnostics, why[p])
             else:

@@ -222,17 +222,22 @@ def can_clone(cfg: EnsembleConfig) -> bool:
 
 
 def choose_estimator(
-    asked: str, diagnostics: TailDiagnostics | None, cfg: EnsembleConfig
+    asked: str, diagnostics: TailDiagnostics | None, cfg: EnsembleConfig, exact_form: bool = False
 ) -> tuple[bool, str]:
     """Whether a point's rate comes from the cloning groups, and why (a sentence).
 
     ``asked`` is the estimator asked for: ``'robust'`` always clones, ``'plain'`` never;
     ``'auto'`` clones when the plain run's tail diagnostic fails
-    (:func:`sdesim.estimators.needs_robust`) and the paths can make the cloning groups.
+    (:func:`sdesim.estimators.needs_robust`) and the paths can make the cloning groups, unless
+    ``exact_form``: the plain estimate fitted the Floquet form of ``E[Q]`` at gamma = 0
+    (:mod:`sdesim.periodic_fit`), whose exponent is every phase's, so that any sample of
+    phases has the rate exactly and the tail the diagnostic measures does not bias it.
     """
     if asked != "auto" or diagnostics is None:
         return asked == "robust", "requested"
     use, why = needs_robust(diagnostics)
+    if use and exact_form:
+        return False, why + "; the Floquet form of E[Q] held (exact for any phases): plain kept"
     if use and not can_clone(cfg):
         return False, why + "; too few paths for the cloning groups: plain kept"
     return use, why

@@ -29,6 +29,7 @@ from sdesim.driver.loops import Meter, PowerSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.points import Points, eq8_points
 from sdesim.driver.runs import CloningRun, choose_estimator, variants
+from sdesim.driver.steps import StepPart, step_parts, with_step
 from sdesim.estimators import (
     GrowthRateEstimate,
     TailDiagnostics,
@@ -301,6 +302,7 @@ def spectrum_of(
     where it is given."""
     with jax.enable_x64(True):
         ests, kinds, reasons, paths_of, lyap = spectrum_estimates(ps, pts, cfg, sch, law, progress)
+        ests = _with_steps(ps, ests, pts, cfg, sch, law)
     none: list[Any] = [None] * len(ps)
     values, methods = exact() if exact is not None else (none, none)
     return SpectrumResult(
@@ -324,6 +326,28 @@ def spectrum_of(
         lyapunov_estimate=lyap,
         system=system,
     )
+
+
+#: The step part of a moment order other than 2: the schemes' exact discrete rates are of the
+#: second moments (:mod:`sdesim.discrete`), so there is nothing to measure it with.
+OTHER_ORDERS = "not measured: the scheme's exact discrete rate is the second moment's (p = 2) alone"
+
+
+def _with_steps(
+    ps: tuple[float, ...],
+    ests: list[GrowthRateEstimate],
+    pts: Points,
+    cfg: EnsembleConfig,
+    sch: Scheme,
+    law: Noise | None,
+) -> list[GrowthRateEstimate]:
+    """The estimates with their step parts: the mean-square rate's measured
+    (:mod:`sdesim.driver.steps`), the other orders' said to be unmeasured."""
+    if 2.0 not in ps:
+        return [with_step(e, StepPart(0.0, OTHER_ORDERS)) for e in ests]
+    (part,) = step_parts(pts, cfg, sch, law, Meter())
+    other = StepPart(0.0, OTHER_ORDERS)
+    return [with_step(e, part if q == 2.0 else other) for q, e in zip(ps, ests, strict=True)]
 
 
 def spectrum_estimates(

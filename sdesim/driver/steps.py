@@ -9,11 +9,12 @@ sampling wherever the scheme allows:
   the default rotor and split steps of eq. (8) and of any system, ``strang``, ``euler``): the
   scheme's own second-moment recursion (:func:`sdesim.discrete.recursion_rates`) at ``h``,
   ``h / 2`` and ``h / 4``, Richardson's estimate with ``p`` the scheme's weak order
-  (:func:`richardson_bias`). No random numbers enter: it is the bias of the very step and noise law
-  the paths use, to the recursion's rounding.
+  (:func:`richardson_bias`). No random numbers enter: it is the bias of the very step and
+  noise law the paths use, to the recursion's rounding.
 - gamma = 0 (no noise): the same estimate from three short plain runs on the same phases at
-  ``h``, ``h / 2`` and ``h / 4`` (:data:`BIAS_PATHS` paths; common phases cancel the rest), since the
-  recursion's truncation can hold spurious modes without phase noise (docs/hierarchy.md).
+  ``h``, ``h / 2`` and ``h / 4`` (:data:`BIAS_PATHS` paths; common phases cancel the rest),
+  since the recursion's truncation can hold spurious modes without phase noise
+  (docs/hierarchy.md).
 - Milstein (its state leaves the unit circle: no closed recursion): not measured, and the
   budget says so.
 """
@@ -22,25 +23,26 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import jax
 import numpy as np
 
 from sdesim.driver.config import EnsembleConfig
-from sdesim.driver.loops import Meter, PlainSums, run_chunks
+from sdesim.driver.loops import Meter
 from sdesim.driver.points import Points
+from sdesim.driver.runs import PlainRun
 from sdesim.estimators import GrowthRateEstimate
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
-from sdesim.slopes import harmonics, least_squares_slope, window_mask
 
 __all__ = [
     "StepPart", "step_parts", "with_step", "richardson_bias", "BIAS_PATHS", "RECURSION_MODES",
     "HALVINGS",
 ]  # fmt: skip
 
-#: Paths of the two short runs that measure the step's bias at gamma = 0.
+#: Paths of the short runs that measure the step's bias at gamma = 0.
 BIAS_PATHS = 64
 #: Fourier modes of the recursion behind the step part (as :func:`sdesim.scheme_growth_rate`'s
-#: default; the two steps' truncations share their error, which the difference cancels).
+#: default; the steps' truncations share their error, which the differences cancel).
 RECURSION_MODES = 30
 
 
@@ -83,10 +85,12 @@ def _recursion_parts(
     from sdesim.discrete import recursion_rates
 
     n = 2 if points.structure is None else points.structure.n
+    first, back = _distinct(points)  # replications of one point share its recursion
+    sub = points.take(first)
     rates = [
-        recursion_rates(sch, law, points.params, n, f * cfg.dt, RECURSION_MODES) for f in HALVINGS
+        recursion_rates(sch, law, sub.params, n, f * cfg.dt, RECURSION_MODES) for f in HALVINGS
     ]
-    bias = richardson_bias(np.array(rates), sch.weak_order)
+    bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
         f"Richardson on the scheme's exact discrete rates at dt = {cfg.dt:g}, dt/2 and dt/4 "
         f"(weak order {sch.weak_order:g}; its own second-moment recursion, no sampling)"
@@ -94,35 +98,40 @@ def _recursion_parts(
     return tuple(StepPart(float(b), how) for b in bias)
 
 
+def _distinct(points: Points) -> tuple[list[int], np.ndarray]:
+    """The first index of each distinct point (by its coefficients, bit for bit) and, per
+    point, the position of its own among them."""
+    leaves = [np.asarray(a) for a in jax.tree_util.tree_leaves(points.params)]
+    seen: dict[bytes, int] = {}
+    first: list[int] = []
+    back: list[int] = []
+    for p in range(len(points)):
+        key = b"".join(np.ascontiguousarray(a[p]).tobytes() for a in leaves)
+        if key not in seen:
+            seen[key] = len(first)
+            first.append(p)
+        back.append(seen[key])
+    return first, np.asarray(back, dtype=int)
+
+
 def _halving_parts(
     points: Points, cfg: EnsembleConfig, sch: Scheme, meter: Meter
 ) -> tuple[StepPart, ...]:
     small = cfg.replace(paths=min(cfg.paths, BIAS_PATHS), estimator="plain")
-    rates = []
+    first, back = _distinct(points)
+    points, rates = points.take(first), []
     for f in HALVINGS:
+        # each level's own estimate (the Floquet form's exponent where it holds): a linear
+        # slope would carry the window's oscillation, whose frequencies move with the step
         level = small.replace(dt=f * cfg.dt, steps_per_save=round(cfg.steps_per_save / f))
-        rates.append(_window_slopes(points, level, sch, meter))
-    bias = richardson_bias(np.array(rates), sch.weak_order)
+        found = PlainRun(level, points).run(points, sch, None, meter, False)
+        rates.append([x.estimate.rate for x in found])
+    bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
         f"step halving at gamma = 0: {small.paths}-path runs on the same phases at "
         f"dt = {cfg.dt:g}, dt/2 and dt/4, Richardson at weak order {sch.weak_order:g}"
     )
     return tuple(StepPart(float(b), how) for b in bias)
-
-
-def _window_slopes(points: Points, cfg: EnsembleConfig, sch: Scheme, meter: Meter) -> np.ndarray:
-    """Each point's slope of ``log E[Q]`` over the window with Omega's harmonics regressed
-    out: one linear operator for every step, so that the steps' difference is the curves'
-    difference alone (the fit's own error, common to the steps, cancels in it), at the cost of
-    a least-squares solve rather than the estimators' nonlinear fits."""
-    acc = PlainSums(cfg, points.log_q0(cfg.x0))
-    stats, counts = run_chunks(acc, points, cfg, sch, None, meter, progress=False)
-    mask, full = window_mask(cfg.times, cfg.window), counts > 0
-    out = []
-    for p in range(len(points)):
-        mean = np.logaddexp.reduce(stats[p][full, :, 0], axis=0)
-        out.append(least_squares_slope(cfg.times, mean, mask, harmonics(points.Omega[p], 0.0)))
-    return np.array(out, dtype=float)
 
 
 def step_parts(

@@ -18,7 +18,12 @@ MODES = Path(sdesim.__file__).parent / "examples" / "millennium.toml"
 
 def test_the_monte_carlo_interval_holds_the_analytic_critical_crowd():
     for name in ("north span L1", "centre span L1"):
-        c = critical_pedestrians_mc(read_bridge(MODES, name).crowd_mode(), 0.1, paths=1024)
+        mode = read_bridge(MODES, name).crowd_mode()
+        # 80 damping times, not the default 40: at the critical crowd the walkers cancel the
+        # damping (eta_eff = 0), E[Q]'s oscillation does not decay, and the window's part of
+        # each rate's budget (its drift between halves, falling as 1 / W^2) is what sets the
+        # crowd's interval; twice the window makes it a seventh of the bound below
+        c = critical_pedestrians_mc(mode, 0.1, paths=1024, t_end_s=80.0 / mode.eta)
         assert c.holds, (name, c.analytic, c.ci95)
         assert c.ci95[1] - c.ci95[0] < 0.1 * c.analytic  # and it is tight enough to mean it
         # each crowd's rate interval holds the analytic rate too

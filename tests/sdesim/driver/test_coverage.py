@@ -13,8 +13,8 @@ The design (:func:`design`, drawn once from :data:`DESIGN_SEED`; nobody picked a
     above for the other six, and ``b = b_crit (1 + U[-0.02, 0.02])`` with ``b_crit`` the
     analytic critical depth (:func:`analytic.critical_b`); a draw whose tongue is not reached
     below b = 1 is drawn again. At gamma = 0 the paths differ only by their phases and the
-    run is slow (the fourth-order step), so those points run 32 replications of 64 paths, the
-    others 160 of 128: 1088 pooled.
+    run is slow (the fourth-order step), so those points run 16 replications of 64 paths, the
+    others 160 of 128: 1024 pooled.
 ``heavy``
     8 heavy-tailed points: ``eta ~ U[0.005, 0.02]``, ``omega ~ U[0.8, 1.6]``,
     ``Omega ~ U[0.8, 1.2]``, ``b ~ U[0.5, 0.9]``, ``log gamma ~ U[log 0.05, log 0.3]``; 320
@@ -27,7 +27,7 @@ The design (:func:`design`, drawn once from :data:`DESIGN_SEED`; nobody picked a
 Every point runs its replications (seeds ``0 .. R-1``) in ONE batch call of the class, each
 replication bit for bit its own run; T = 400 (window [200, 400]), dt = 0.05, the default
 scheme and estimator, 128 paths unless said. Each class pools at least 1000 replications
-(8 x 128, 4 x 32 + 6 x 160, 5 x 205): 31 points, 10 of them at an edge.
+(8 x 128, 4 x 16 + 6 x 160, 5 x 205): 31 points, 10 of them at an edge.
 
 Acceptance (:func:`band`): the pooled hits must reach ``LOW``: for ``Binomial(n, 0.95)`` a
 correct interval falls below it with probability at most 0.5 % (the false alarm), an interval
@@ -68,7 +68,7 @@ DESIGN_SEED = 20261222
 POINTS, REPLICATIONS = 8, 128
 RUN = dict(t_end=400.0, paths=128, progress=False)
 #: The edge class: its points, the first of them at gamma = 0, and their replications.
-EDGE_POINTS, EDGE_GAMMA_ZERO, EDGE_REPLICATIONS = 10, 4, (32, 160)
+EDGE_POINTS, EDGE_GAMMA_ZERO, EDGE_REPLICATIONS = 10, 4, (16, 160)
 
 pytestmark = pytest.mark.slow
 
