@@ -155,14 +155,15 @@ def transient_ratios(
     t: np.ndarray, xs: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(x, rho(x), R(x))`` of the transient model on the window's grid ``t`` (module
-    docstring), ``x`` on a geometric grid from :data:`SLOWEST` to :data:`FASTEST`.
+    docstring), ``x`` on a geometric grid from :data:`SLOWEST` to :data:`FASTEST`; ``rho``
+    NaN on a window too short for thirds (:data:`sdesim.slopes.MIN_THIRDS`).
 
     The model's curve ``y(t) = (1 - e^{-x s}) / x``, ``s = (t - t1) / W``, has the local slope
     ``e^{-x s}``; its slopes over the window, its halves and its thirds (split as
     :func:`sdesim.slopes.halves` and :func:`sdesim.slopes.thirds` split the mask) give ``B``,
     ``D`` and the thirds' differences. ``R = B / D``, ``rho`` the ratio of the differences.
     """
-    from sdesim.slopes import halves, thirds
+    from sdesim.slopes import MIN_THIRDS, halves, thirds
 
     t = np.asarray(t, dtype=float)
     xs = np.geomspace(SLOWEST, FASTEST, 64) if xs is None else np.asarray(xs, dtype=float)
@@ -175,9 +176,12 @@ def transient_ratios(
         y = -np.expm1(-x * s) / x
         bias = _ls_slope(t, y)
         drift = _ls_slope(t[h1], y[h1]) - _ls_slope(t[h2], y[h2])
+        ratio[i] = bias / drift
+        if t.size < MIN_THIRDS:  # thirds too short to hold a slope: no ratio to read
+            rho[i] = np.nan
+            continue
         st = [_ls_slope(t[m], y[m]) for m in th]
         rho[i] = (st[1] - st[2]) / (st[0] - st[1])
-        ratio[i] = bias / drift
     return xs, rho, ratio
 
 

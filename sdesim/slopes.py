@@ -132,6 +132,11 @@ def halves(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return first, second
 
 
+#: Fewest window points whose thirds (sharing their ends) have three points each; below it the
+#: thirds' differences are NaN and the window's part takes its slowest ratio.
+MIN_THIRDS = 7
+
+
 def thirds(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The window's three thirds, each sharing its end points with its neighbours (for the
     transient's decay, :func:`sdesim.budget.window_part`)."""
@@ -197,7 +202,8 @@ def window_slopes(
         return np.atleast_1d(least_squares_slope(times, curves, m, frequencies))
 
     first, second = halves(mask)
+    full = slope(mask)
+    if mask.sum() < MIN_THIRDS:  # thirds of two points or fewer: no decay to read
+        return WindowFit(full, slope(first) - slope(second), np.full(full.shape + (2,), np.nan))
     s1, s2, s3 = (slope(m) for m in thirds(mask))
-    return WindowFit(
-        slope(mask), slope(first) - slope(second), np.stack([s1 - s2, s2 - s3], axis=-1)
-    )
+    return WindowFit(full, slope(first) - slope(second), np.stack([s1 - s2, s2 - s3], axis=-1))

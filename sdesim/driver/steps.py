@@ -11,7 +11,7 @@ sampling wherever the scheme allows:
   ``h / 2`` and ``h / 4``, Richardson's estimate with ``p`` the scheme's weak order
   (:func:`richardson_bias`). No random numbers enter: it is the bias of the very step and
   noise law the paths use, to the recursion's rounding.
-- gamma = 0 (no noise): the same estimate from three short plain runs on the same phases at
+- gamma = 0 (whatever the scheme): the same estimate from three short plain runs on the same phases at
   ``h``, ``h / 2`` and ``h / 4`` (:data:`BIAS_PATHS` paths; common phases cancel the rest),
   since the recursion's truncation can hold spurious modes without phase noise
   (docs/hierarchy.md).
@@ -80,7 +80,7 @@ HALVINGS = (1.0, 0.5, 0.25)
 
 
 def _recursion_parts(
-    points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None
+    points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None, meter: Meter
 ) -> tuple[StepPart, ...]:
     from sdesim.discrete import recursion_rates
 
@@ -115,7 +115,7 @@ def _distinct(points: Points) -> tuple[list[int], np.ndarray]:
 
 
 def _halving_parts(
-    points: Points, cfg: EnsembleConfig, sch: Scheme, meter: Meter
+    points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None, meter: Meter
 ) -> tuple[StepPart, ...]:
     small = cfg.replace(paths=min(cfg.paths, BIAS_PATHS), estimator="plain")
     first, back = _distinct(points)
@@ -124,7 +124,7 @@ def _halving_parts(
         # each level's own estimate (the Floquet form's exponent where it holds): a linear
         # slope would carry the window's oscillation, whose frequencies move with the step
         level = small.replace(dt=f * cfg.dt, steps_per_save=round(cfg.steps_per_save / f))
-        found = PlainRun(level, points).run(points, sch, None, meter, False)
+        found = PlainRun(level, points).run(points, sch, law, meter, False)
         rates.append([x.estimate.rate for x in found])
     bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
@@ -137,10 +137,16 @@ def _halving_parts(
 def step_parts(
     points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None, meter: Meter
 ) -> tuple[StepPart, ...]:
-    """Each point's step part (module docstring); the points share ``sch`` and ``law``."""
-    if sch.noise_dim == 0:
-        return _halving_parts(points, cfg, sch, meter)
-    if sch.eval_fraction is None:
+    """Each point's step part (module docstring); the points share ``sch`` and ``law``, not
+    always gamma (a scheme may run both), so the points at gamma = 0 are measured apart."""
+    if sch.noise_dim != 0 and sch.eval_fraction is None:
         how = f"not measured: scheme {sch.name!r} has no exact discrete rate (no closed recursion)"
         return tuple(StepPart(0.0, how) for _ in range(len(points)))
-    return _recursion_parts(points, cfg, sch, law)
+    flat = points.gamma == 0.0
+    out: list[StepPart | None] = [None] * len(points)
+    for sel, measure in ((flat, _halving_parts), (~flat, _recursion_parts)):
+        idx = [int(k) for k in np.flatnonzero(sel)]
+        if idx:
+            for k, part in zip(idx, measure(points.take(idx), cfg, sch, law, meter), strict=True):
+                out[k] = part
+    return tuple(p for p in out if p is not None)

@@ -10,13 +10,16 @@ from sdesim.validate import validate
 QUICK = dict(paths=512, t_end=200.0, progress=False, adaptive=False)
 
 
-def test_euler_step_bias_is_a_disagreement_blamed_on_the_scheme():
-    # Euler's growth of about omega^2 dt is hundreds of half-widths at dt = 0.05
+def test_euler_step_bias_is_carried_by_the_interval():
+    # Euler's growth of about omega^2 dt is hundreds of sampling half-widths at dt = 0.05; the
+    # interval's step part (docs/estimators.md, the error budget) carries it, so the verdict
+    # is "agree", with the step named as the interval's largest part
     (c,) = validate([(0.005, 0.5, 0.1, 1.0, 0.0)], scheme="euler", **QUICK)
-    assert c.verdict == "disagree" and c.suspect == "monte carlo"
-    assert "step bias" in c.diagnosis and "dt / 2" in c.diagnosis
-    assert c.checks["monte_carlo"]["scheme_bias"] > 10 * (c.mc_ci95[1] - c.mc_ci95[0])
-    assert c.checks["analytic"]["failed"] == []
+    budget = c.result.estimate.budget
+    assert c.verdict == "agree" and budget.largest()[0] == "step", c.diagnosis
+    gap = abs(c.mc_rate - c.analytic_rate)
+    assert gap > 10 * budget.sampling  # the contrary: sampling alone would say "disagree"
+    assert budget.step >= gap - budget.sampling - budget.window
 
 
 def test_a_wrong_analytic_rate_is_blamed_on_the_analytic_side(monkeypatch):
@@ -36,15 +39,16 @@ def test_a_wrong_analytic_rate_is_blamed_on_the_analytic_side(monkeypatch):
     assert c.checks["monte_carlo"]["failed"] == []
 
 
-def test_a_systems_coarse_step_is_blamed_on_the_scheme():
+def test_a_systems_coarse_step_is_carried_by_the_interval():
     # the coupled oscillators at the sum resonance, dt = 0.25: the split step's own exact
     # rate lies 2.7e-3 below the hierarchy's (its O(dt^2) bias at a coarse step; 1.1e-4 at
-    # dt = 0.05), many half-widths; the analytic side's checks hold
+    # dt = 0.05), several sampling half-widths; the step part holds it
     fam = read_system("sdesim/examples/systems/coupled_oscillators.toml")
     (c,) = validate([fam.system(gamma=0.3)], dt=0.25, **QUICK)
     assert c.system is not None and c.params["w1"] == 0.6
-    assert c.verdict == "disagree" and c.suspect == "monte carlo", c.diagnosis
-    assert "step bias" in c.diagnosis and c.checks["analytic"]["failed"] == []
+    budget = c.result.estimate.budget
+    assert c.verdict == "agree" and budget.largest()[0] == "step", c.diagnosis
+    assert budget.step > 2e-3 and budget.step > 2 * budget.sampling
 
 
 def test_a_wrong_system_rate_is_blamed_on_the_analytic_side(monkeypatch):
