@@ -35,6 +35,8 @@ leaves a residual many orders above it, and the caller keeps the log fit.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from scipy.optimize import least_squares
 
@@ -195,22 +197,42 @@ def _tongue_fit(
     return lam, float(np.linalg.norm(_tongue_residual(t, y, Omega, k, lam, trace)))
 
 
+def _fewest_harmonics(
+    fit: Any,
+) -> tuple[int, float, float | None] | None:
+    """``(k, lambda, f)`` of the fewest harmonics of :data:`HARMONICS` whose fit of the full
+    curve (``fit(k)``: ``(lambda, f, relative residual)``, None when the window is too short
+    for them) leaves less than a thousandth of :data:`MODEL_TOL`; None when none does, or when
+    one leaves more than :data:`OFF_FORM` (another form: more harmonics will not do)."""
+    for k in HARMONICS:
+        got = fit(k)
+        if got is None:
+            return None
+        lam, f, r = got
+        if r < 1e-3 * MODEL_TOL:
+            return k, lam, f
+        if r > OFF_FORM:
+            return None
+    return None
+
+
 def _tongue_slopes(
     t: np.ndarray, y: np.ndarray, Omega: float, start: float, trace: float
 ) -> np.ndarray | None:
     """(P2)'s slopes of every curve, or None where it does not hold."""
     if not start > trace:  # (P2) has lambda = 2 mu_1 > mu_1 + mu_2 = s
         return None
-    for k in HARMONICS:
+
+    def fit(k: int) -> tuple[float, float | None, float] | None:
         if t.size < POINTS_PER_COEFFICIENT * 3 * (2 * k + 1):
             return None
         lam, r = _tongue_fit(t, y[0], Omega, k, start, trace)
-        if r < 1e-3 * MODEL_TOL:
-            break
-        if r > OFF_FORM:
-            return None
-    else:
+        return lam, None, r
+
+    found = _fewest_harmonics(fit)
+    if found is None:
         return None
+    k, lam, _ = found
     out = np.empty(len(y))
     out[0] = lam
     for j in range(1, len(y)):  # a leave-one-out curve: from the full curve's exponent
@@ -225,16 +247,16 @@ def _rotating_slopes(
 ) -> np.ndarray | None:
     """(P1)'s slopes of every curve, or None where it does not hold."""
     f0 = _rotation(frequencies, Omega)
-    for k in HARMONICS:
+
+    def fit(k: int) -> tuple[float, float | None, float] | None:
         if t.size < POINTS_PER_COEFFICIENT * _design(t[:1], Omega, f0, k).shape[1]:
             return None
-        lam, f, r = _fit(t, y[0], Omega, k, (start, f0))
-        if r < 1e-3 * MODEL_TOL:
-            break
-        if r > OFF_FORM:
-            return None
-    else:
+        return _fit(t, y[0], Omega, k, (start, f0))
+
+    found = _fewest_harmonics(fit)
+    if found is None:
         return None
+    k, lam, f = found
     basis, _ = np.linalg.qr(_design(t, Omega, f, k))
     out = np.empty(len(y))
     out[0] = lam
