@@ -48,11 +48,6 @@ __all__ = [
 ]
 
 
-def _lanes(params: Any) -> Any:
-    """The points' coefficients with a lane axis (``(P, 1, ...)``), in float64."""
-    return jax.tree_util.tree_map(lambda a: jnp.asarray(a, dtype=jnp.float64)[:, None], params)
-
-
 def step_maps(
     sch: Scheme, params: Any, n: int, dt: float, Omega: np.ndarray, psi_e: Any
 ) -> np.ndarray:
