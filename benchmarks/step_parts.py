@@ -128,9 +128,10 @@ class RealRotor(schemes.StrangRotor):
 
     def step(self, state, c, dw, h):
         th, v, x, y = state
-        v = v + (c.force - c.kick * th) * x
-        th, v = c.e11 * th + c.e12 * v, c.e21 * th + c.e22 * v
-        v = v + (c.force - c.kick * th) * x
+        s = c.split
+        v = v + (s.force - s.kick * th) * x
+        th, v = s.e11 * th + s.e12 * v, s.e21 * th + s.e22 * v
+        v = v + (s.force - s.kick * th) * x
         xi = dw[0] * c.inv_spread
         re, im = 1.0 + xi * xi * c.jump_c, xi * c.jump_s
         rc, rs = c.drift_c * re - c.drift_s * im, c.drift_s * re + c.drift_c * im

@@ -20,6 +20,7 @@ import numpy as np
 
 __all__ = [
     "Params",
+    "SplitCoeffs",
     "acceleration",
     "parametric_kick",
     "damped_flow",
@@ -49,6 +50,19 @@ class Params(NamedTuple):
     Omega: Any
     gamma: Any
     eps3: Any
+
+
+class SplitCoeffs(NamedTuple):
+    """The split step's constants over a step ``h``, shared by its two forms
+    (:class:`sdesim.schemes.StrangSplit` and :class:`sdesim.schemes.StrangRotor`): the exact
+    flow ``E(h)`` of :func:`damped_flow` and the factors of half a :func:`parametric_kick`."""
+
+    e11: Any  # exact flow of th'' + eta th' + omega^2 th = 0 over h
+    e12: Any
+    e21: Any
+    e22: Any
+    kick: Any  # (h/2) b omega^2
+    force: Any  # (h/2) eps3
 
 
 def parametric_kick(theta: Any, cos_psi: Any, stiffness: Any, forcing: Any) -> Any:

@@ -27,7 +27,7 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 from jax import Array, lax
 
-from sdesim.model import parametric_kick
+from sdesim.model import SplitCoeffs, parametric_kick
 from sdesim.noise import three_point_spread
 
 __all__ = [
@@ -69,12 +69,7 @@ class RotorState(NamedTuple):
 
 
 class RotorCoeffs(NamedTuple):
-    e11: Array  # exact flow of th'' + eta th' + omega^2 th = 0 over h
-    e12: Array
-    e21: Array
-    e22: Array
-    kick: Array  # (h/2) b omega^2
-    force: Array  # (h/2) eps3
+    split: SplitCoeffs  # the flow and the half kicks
     drift_c: Array  # e^{i Omega h}
     drift_s: Array
     jump_c: Array  # cos(gamma s) - 1, s = a sqrt(h): the rotor's turn for xi = +-1
@@ -89,14 +84,14 @@ def jump(gamma: Array, spread: Array) -> tuple[Array, Array]:
     return -2.0 * half * half, jnp.sin(gamma * spread)
 
 
-def coefficients(flow: dict[str, Array], Omega: Array, gamma: Array, h: float) -> RotorCoeffs:
-    """The step's constants for the step ``h``: ``flow`` holds ``e11 .. e22, kick, force`` of
-    the split step; ``Omega``, ``gamma`` are arrays that broadcast over the points."""
+def coefficients(split: SplitCoeffs, Omega: Array, gamma: Array, h: float) -> RotorCoeffs:
+    """The step's constants for the step ``h``: ``split`` the split step's flow and half kicks;
+    ``Omega``, ``gamma`` are arrays that broadcast over the points."""
     drift = jnp.asarray(Omega) * h
     spread = jnp.asarray(three_point_spread(h), dtype=drift.dtype)
     jump_c, jump_s = jump(jnp.asarray(gamma), spread)
     return RotorCoeffs(
-        **flow,
+        split,
         drift_c=jnp.cos(drift),
         drift_s=jnp.sin(drift),
         jump_c=jump_c,
@@ -128,9 +123,10 @@ def step(state: RotorState, c: RotorCoeffs, xi: Array) -> RotorState:
     """One step (module docstring) with the unit increment ``xi``."""
     th, v = jnp.real(state.w), jnp.imag(state.w)
     x, y = jnp.real(state.z), jnp.imag(state.z)
-    v = v + parametric_kick(th, x, c.kick, c.force)
-    th, v = c.e11 * th + c.e12 * v, c.e21 * th + c.e22 * v
-    v = v + parametric_kick(th, x, c.kick, c.force)
+    s = c.split
+    v = v + parametric_kick(th, x, s.kick, s.force)
+    th, v = s.e11 * th + s.e12 * v, s.e21 * th + s.e22 * v
+    v = v + parametric_kick(th, x, s.kick, s.force)
     rc, rs = turn(c, xi)
     return RotorState(lax.complex(th, v), lax.complex(x * rc - y * rs, x * rs + y * rc))
 

@@ -46,7 +46,7 @@ import jax.numpy as jnp
 from jax import Array, lax
 
 from sdesim import model, rotor
-from sdesim.model import Params, damped_flow
+from sdesim.model import Params, SplitCoeffs, damped_flow
 from sdesim.noise import Noise, get_noise
 
 __all__ = [
@@ -64,13 +64,8 @@ class EulerCoeffs(NamedTuple):
     gamma: Array
 
 
-class SplitCoeffs(NamedTuple):
-    e11: Array  # exact flow of th'' + eta th' + omega^2 th = 0 over h
-    e12: Array
-    e21: Array
-    e22: Array
-    kick: Array  # (h/2) b omega^2
-    force: Array  # (h/2) eps3
+class StrangCoeffs(NamedTuple):
+    split: SplitCoeffs  # the flow and the half kicks
     half_drift: Array  # Omega h / 2
     gamma: Array
 
@@ -258,13 +253,13 @@ def _split_half(th: Array, v: Array, c: Array, kick: Array, force: Array) -> Arr
     return v + model.parametric_kick(th, c, kick, force)
 
 
-def _flow(coeffs: Any, th: Array, v: Array) -> tuple[Array, Array]:
-    return coeffs.e11 * th + coeffs.e12 * v, coeffs.e21 * th + coeffs.e22 * v
+def _flow(c: SplitCoeffs, th: Array, v: Array) -> tuple[Array, Array]:
+    return c.e11 * th + c.e12 * v, c.e21 * th + c.e22 * v
 
 
-def _flow_and_kicks(params: Params, h: float) -> dict[str, Array]:
+def _split_coeffs(params: Params, h: float) -> SplitCoeffs:
     e11, e12, e21, e22 = damped_flow(jnp.asarray(params.eta), jnp.asarray(params.omega), h)
-    return dict(
+    return SplitCoeffs(
         e11=e11,
         e12=e12,
         e21=e21,
@@ -303,9 +298,9 @@ class StrangSplit(Scheme):
     noise_fractions: ClassVar[tuple[float, ...]] = (0.5, 0.5)
     eval_fraction: ClassVar[float | None] = 0.5
 
-    def prepare(self, params: Params, h: float) -> SplitCoeffs:
-        return SplitCoeffs(
-            **_flow_and_kicks(params, h),
+    def prepare(self, params: Params, h: float) -> StrangCoeffs:
+        return StrangCoeffs(
+            _split_coeffs(params, h),
             half_drift=0.5 * h * params.Omega,
             gamma=jnp.asarray(params.gamma),
         )
@@ -313,13 +308,14 @@ class StrangSplit(Scheme):
     def init(self, theta: Array, dtheta: Array, phi: Array) -> PhaseState:
         return PhaseState(theta, dtheta, phi)
 
-    def step(self, state: PhaseState, coeffs: SplitCoeffs, dw: Array, h: float) -> PhaseState:
+    def step(self, state: PhaseState, coeffs: StrangCoeffs, dw: Array, h: float) -> PhaseState:
         th, v, psi = state
+        s = coeffs.split
         psi_mid = psi + coeffs.half_drift + coeffs.gamma * dw[0]
         c = jnp.cos(psi_mid)
-        v = _split_half(th, v, c, coeffs.kick, coeffs.force)
-        th, v = _flow(coeffs, th, v)
-        v = _split_half(th, v, c, coeffs.kick, coeffs.force)
+        v = _split_half(th, v, c, s.kick, s.force)
+        th, v = _flow(s, th, v)
+        v = _split_half(th, v, c, s.kick, s.force)
         return PhaseState(th, v, psi_mid + coeffs.half_drift + coeffs.gamma * dw[1])
 
     def wrap(self, state: PhaseState) -> PhaseState:
@@ -355,7 +351,7 @@ class StrangRotor(Scheme):
     noise_law: ClassVar[str | None] = "three-point"
 
     def prepare(self, params: Params, h: float) -> rotor.RotorCoeffs:
-        return rotor.coefficients(_flow_and_kicks(params, h), params.Omega, params.gamma, h)
+        return rotor.coefficients(_split_coeffs(params, h), params.Omega, params.gamma, h)
 
     def with_gamma(self, coeffs: rotor.RotorCoeffs, gamma: Array) -> rotor.RotorCoeffs:
         jump_c, jump_s = rotor.jump(gamma, coeffs.spread)
@@ -381,8 +377,8 @@ _YOSHIDA_C = 1.0 - 2.0 * _YOSHIDA_A
 
 
 class ComposedCoeffs(NamedTuple):
-    outer: SplitCoeffs  # the substeps of length a h
-    inner: SplitCoeffs  # the middle substep of length c h (negative: an exact backward flow)
+    outer: StrangCoeffs  # the substeps of length a h
+    inner: StrangCoeffs  # the middle substep of length c h (negative: an exact backward flow)
 
 
 @dataclass(frozen=True)

@@ -24,8 +24,6 @@ from analytic.bridge.comfort import (
 )
 from analytic.bridge.crowd import (
     ARUP_K,
-    SINE_FORCE_SHARE,
-    SINE_PARTICIPATION,
     CrowdMode,
     arup_critical_pedestrians,
     combined_critical_crowd,
@@ -44,6 +42,7 @@ from analytic.bridge.reader import (
 )
 from analytic.bridge.runs import SYNC_MM, ResponseInputs, SynchronyInputs
 from analytic.bridge.section import Assessment, DangerMap, GammaVerdict, assess, danger_map
+from analytic.bridge.shape import SINE_FORCE_SHARE, SINE_PARTICIPATION
 from analytic.bridge.site import DEFAULT_GAMMAS, STEP_BAND_HZ, Bridge
 
 __all__ = [

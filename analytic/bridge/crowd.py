@@ -39,12 +39,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from analytic._validate import ParameterError, check_positive, check_real
+from analytic.bridge.macdonald_crowd import MacdonaldMode
+from analytic.bridge.shape import SINE_PARTICIPATION
 from analytic.rate import growth_rate
 
 __all__ = [
     "ARUP_K",
-    "SINE_FORCE_SHARE",
-    "SINE_PARTICIPATION",
     "CrowdMode",
     "arup_critical_pedestrians",
     "combined_critical_crowd",
@@ -55,11 +55,6 @@ __all__ = [
 
 #: Arup's pedestrian damping coefficient, Dallard et al. (2001): k = 300 N s/m per walker.
 ARUP_K = 300.0
-#: <phi^2> for a sine mode shape under a uniform crowd (any number of half-waves).
-SINE_PARTICIPATION = 0.5
-#: <|phi|> for a sine mode shape under a uniform crowd: the share of a coherent crowd force the
-#: mode sees (walkers locked to the local deck motion push with its sign).
-SINE_FORCE_SHARE = 2.0 / math.pi
 
 
 @dataclass(frozen=True)
@@ -135,8 +130,6 @@ class CrowdMode:
         """The mode under Macdonald's walkers (eq. W4), None under a constant k."""
         if self.walkers is None:
             return None
-        from analytic.bridge.macdonald_crowd import MacdonaldMode
-
         return MacdonaldMode(
             self.frequency_hz,
             self.damping_ratio,

@@ -42,6 +42,7 @@ from analytic._validate import ParameterError, check_int, check_positive, check_
 from analytic.bridge.comfort import COMFORT_CLASSES
 from analytic.bridge.macdonald_crowd import crowd_coefficients
 from analytic.bridge.reader import BridgeFile
+from analytic.bridge.runs import SynchronyLaw
 from analytic.bridge.site import Bridge
 from analytic.bridge.sources import SourceLog, Table, source_texts
 
@@ -101,14 +102,13 @@ def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, fl
 
 
 @dataclass(frozen=True)
-class FragilityInputs:
+class FragilityInputs(SynchronyLaw):
     """The ``[fragility]`` table and the synchrony law the fragility runs use.
 
-    ``pedestrians`` None: the default grid (:func:`sdesim.bridge.fragility.default_grid`).
-    ``G_n``, ``C_per_m_s``, ``alpha_rad``, ``sigma_rad_s``, ``mean_rad_s`` (None: centred on
-    the mode) and ``gamma`` are the synchrony law (the ``[synchrony]`` table's where the file
-    has one); ``k_sd_n_s_m`` the spread of Arup's k between walkers.  ``sources`` the source
-    of each input this adds to the file's.
+    The :class:`~analytic.bridge.runs.SynchronyLaw` (``mean_rad_s`` None: centred on the mode)
+    is the ``[synchrony]`` table's where the file has one.  ``pedestrians`` None: the default
+    grid (:func:`sdesim.bridge.fragility.default_grid`); ``k_sd_n_s_m`` the spread of Arup's k
+    between walkers.  ``sources`` the source of each input this adds to the file's.
     """
 
     pedestrians: tuple[int, ...] | None
@@ -117,12 +117,6 @@ class FragilityInputs:
     dt_s: float
     seed: int
     k_sd_n_s_m: float
-    G_n: float
-    C_per_m_s: float
-    alpha_rad: float
-    sigma_rad_s: float
-    mean_rad_s: float | None
-    gamma: float
     sources: dict[str, str] = field(default_factory=dict)
 
 
@@ -139,14 +133,7 @@ def _synchrony_law(bf: BridgeFile, b: Bridge, t: Table) -> dict[str, Any]:
     """The synchrony law: the file's ``[synchrony]`` table, else defaults logged as such."""
     s = bf.synchrony
     if s is not None:
-        return dict(
-            G_n=s.G_n,
-            C_per_m_s=s.C_per_m_s,
-            alpha_rad=s.alpha_rad,
-            sigma_rad_s=s.sigma_rad_s,
-            mean_rad_s=s.mean_rad_s,
-            gamma=s.gamma,
-        )
+        return s.law_as_dict()
     w = b.walkers
     G = b.model.alpha * w.mass_kg.mean * b.model.g
     alpha = t.get("alpha_rad", math.pi / 2, "Strogatz et al. 2005's phase lag pi/2")

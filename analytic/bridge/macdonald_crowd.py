@@ -19,7 +19,6 @@ import numpy as np
 from scipy.optimize import brentq
 
 from analytic._validate import ParameterError, check_positive, check_real
-from analytic.bridge.crowd import SINE_PARTICIPATION
 from analytic.bridge.macdonald import (
     DEFAULT_POPULATION,
     Normal,
@@ -27,6 +26,7 @@ from analytic.bridge.macdonald import (
     WalkerPopulation,
     population_force,
 )
+from analytic.bridge.shape import SINE_PARTICIPATION
 from analytic.bridge.sources import SourceLog
 
 __all__ = [

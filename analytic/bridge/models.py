@@ -42,7 +42,7 @@ from analytic.bridge.crowd import (
     combined_critical_pedestrians,
 )
 from analytic.bridge.macdonald_crowd import MacdonaldMode, macdonald_critical_pedestrians
-from analytic.bridge.runs import SynchronyInputs
+from analytic.bridge.runs import SynchronyInputs, SynchronyLaw
 from analytic.bridge.site import Bridge
 
 __all__ = [
@@ -76,7 +76,7 @@ def _density(omega: float, mean: float, sigma: float) -> float:
     return math.exp(-0.5 * z * z) / (sigma * math.sqrt(2.0 * math.pi))
 
 
-def synchrony_gain(s: SynchronyInputs, omega: float, centre: float) -> float:
+def synchrony_gain(s: SynchronyLaw, omega: float, centre: float) -> float:
     """The walkers' phase-locking gain per walker at the mode's ``omega`` [N s/m]: the right
     side of eq. (S1) over N, pi G C P(omega) sin(alpha) / (2 omega), the walkers' law centred
     on ``centre`` [rad/s] unless the table gives its mean."""
@@ -85,7 +85,7 @@ def synchrony_gain(s: SynchronyInputs, omega: float, centre: float) -> float:
     return math.pi * s.G_n * s.C_per_m_s * p * math.sin(s.alpha_rad) / (2.0 * omega)
 
 
-def synchrony_critical_pedestrians(mode: CrowdMode, s: SynchronyInputs) -> float:
+def synchrony_critical_pedestrians(mode: CrowdMode, s: SynchronyLaw) -> float:
     """Eq. (S1): the synchrony model's critical crowd on ``mode`` [walkers], its walkers
     centred on the mode unless ``s`` gives their mean; ``inf`` for a lag with sin(alpha) <= 0.
 
@@ -95,7 +95,7 @@ def synchrony_critical_pedestrians(mode: CrowdMode, s: SynchronyInputs) -> float
     C = 16 1/(m s), sigma = 0.63 rad/s): 149 walkers.
 
     >>> m = CrowdMode(6.4698, 1.10e4 / 1.13e5, 1.13e5, 0.5, 0.0, 6.4698)
-    >>> s = SynchronyInputs("n", 30.0, 16.0, math.pi / 2, 0.63, None, 0.0, 2, 1.0, 0.01, None)
+    >>> s = SynchronyLaw(30.0, 16.0, math.pi / 2, 0.63, None, 0.0)
     >>> round(synchrony_critical_pedestrians(m, s))
     149
     """
@@ -105,7 +105,7 @@ def synchrony_critical_pedestrians(mode: CrowdMode, s: SynchronyInputs) -> float
     return mode.eta * mode.modal_mass_kg / gain
 
 
-def synchrony_damped_critical_pedestrians(mode: CrowdMode, s: SynchronyInputs) -> float:
+def synchrony_damped_critical_pedestrians(mode: CrowdMode, s: SynchronyLaw) -> float:
     """Eq. (S2): the synchrony model with the walkers' damping too [walkers] (``inf``: none
     within a crowd whose mass on the mode is half the modal mass, as in eq. W4's search).
 

@@ -16,9 +16,10 @@ from typing import Any
 from scipy.optimize import brentq
 
 from analytic._validate import ParameterError, check_positive, check_real
-from analytic.bridge.crowd import ARUP_K, SINE_FORCE_SHARE, SINE_PARTICIPATION
+from analytic.bridge.crowd import ARUP_K
 from analytic.bridge.macdonald import WalkerPopulation
 from analytic.bridge.macdonald_crowd import population_from_table
+from analytic.bridge.shape import SINE_FORCE_SHARE, SINE_PARTICIPATION
 from analytic.bridge.site import DEFAULT_GAMMAS, WALKER_MODELS, Bridge
 from analytic.bridge.sources import SourceLog, Table, source_texts
 from analytic.model import G_STANDARD, SectionModel

@@ -7,11 +7,11 @@ cannot silently mix degrees and radians or Hz and rad/s (docs/bridge.md, the bri
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from analytic._toml import load_toml
 from analytic._validate import ParameterError
 from analytic.bridge.modes import mode_bridge
 from analytic.bridge.runs import ResponseInputs, SynchronyInputs, read_response, read_synchrony
@@ -24,11 +24,6 @@ from analytic.bridge.sources import (
     source_texts,
     stale_sources,
 )
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "BridgeFile",
@@ -102,18 +97,6 @@ class BridgeFile:
         return self.modes[self.mode_names.index(name)]
 
 
-def _load(path: str | Path) -> dict[str, Any]:
-    p = Path(path)
-    try:
-        return tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise ParameterError(f"bridge file {str(p)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"bridge file {str(p)!r} cannot be read: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"bridge file {str(p)!r} is not valid TOML: {exc}") from None
-
-
 def _modes(data: dict[str, Any], name: str) -> tuple[Bridge, ...]:
     modes = data.get("modes")
     if modes is None:
@@ -136,7 +119,7 @@ def read_bridge_file(path: str | Path) -> BridgeFile:
     Raises :class:`~analytic._validate.ParameterError` naming the key for unreadable files,
     missing keys and values outside their range.
     """
-    data = _load(path)
+    data = load_toml(path, "bridge file")
     return bridge_file_from_dict(data, str(data.get("name", Path(path).stem)), str(path))
 
 
@@ -183,7 +166,7 @@ def read_bridge(path: str | Path, mode: str | None = None) -> Bridge:
 
 def read_toml_table(path: str | Path, table: str) -> dict[str, Any]:
     """One optional table of a bridge file (empty if absent)."""
-    value = _load(path).get(table, {})
+    value = load_toml(path, "bridge file").get(table, {})
     if not isinstance(value, dict):
         raise ParameterError(f"[{table}] in {str(path)!r} must be a table")
     return value

@@ -5,12 +5,19 @@ only; the Monte Carlo that uses them is :mod:`sdesim.bridge`)."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from analytic._validate import ParameterError, check_int, check_positive, check_real
 from analytic.bridge.sources import Table
 
-__all__ = ["SYNC_MM", "ResponseInputs", "SynchronyInputs", "read_response", "read_synchrony"]
+__all__ = [
+    "SYNC_MM",
+    "ResponseInputs",
+    "SynchronyInputs",
+    "SynchronyLaw",
+    "read_response",
+    "read_synchrony",
+]
 
 #: The synchronisation law's amplitude scale when ``[response]`` does not give one (a model
 #: extension: the phase noise halves at 10 mm of lateral deck amplitude).  Dallard et al. (2001)
@@ -33,13 +40,12 @@ _SYNCHRONY_KEYS = (
 
 
 @dataclass(frozen=True)
-class SynchronyInputs:
-    """The ``[synchrony]`` table (SI units; docs/bridge.md, the synchrony model).
+class SynchronyLaw:
+    """The walkers' synchrony law of Strogatz et al. (2005), SI units (docs/bridge.md, the
+    synchrony model): the ``[synchrony]`` table's inputs, and the fragility runs' law.
 
     Attributes
     ----------
-    mode : str
-        The ``[[modes]]`` entry whose modal mass, frequency and damping the model takes.
     G_n : float
         Lateral force amplitude per walker [N].
     C_per_m_s : float
@@ -51,18 +57,35 @@ class SynchronyInputs:
         (mean None: the mode's own frequency).
     gamma : float
         Phase noise per walker [1/sqrt(s)] (0: the published model).
-    paths, t_end_s, dt_s, pedestrians :
-        The sweep's settings: paths per crowd, duration [s], step [s], crowds (None: the
-        default sweep about the closed form).
     """
 
-    mode: str
     G_n: float
     C_per_m_s: float
     alpha_rad: float
     sigma_rad_s: float
     mean_rad_s: float | None
     gamma: float
+
+    def law_as_dict(self) -> dict[str, float | None]:
+        """The law's inputs by name, in the order above (the JSON's keys)."""
+        return {f.name: getattr(self, f.name) for f in fields(SynchronyLaw)}
+
+
+@dataclass(frozen=True)
+class SynchronyInputs(SynchronyLaw):
+    """The ``[synchrony]`` table (SI units; docs/bridge.md, the synchrony model): the
+    :class:`SynchronyLaw`, its mode and the sweep's settings.
+
+    Attributes
+    ----------
+    mode : str
+        The ``[[modes]]`` entry whose modal mass, frequency and damping the model takes.
+    paths, t_end_s, dt_s, pedestrians :
+        The sweep's settings: paths per crowd, duration [s], step [s], crowds (None: the
+        default sweep about the closed form).
+    """
+
+    mode: str
     paths: int
     t_end_s: float
     dt_s: float

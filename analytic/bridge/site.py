@@ -7,8 +7,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from analytic.bridge.crowd import ARUP_K, SINE_FORCE_SHARE, SINE_PARTICIPATION, CrowdMode
+from analytic.bridge.crowd import ARUP_K, CrowdMode
 from analytic.bridge.macdonald import DEFAULT_POPULATION, WalkerPopulation
+from analytic.bridge.shape import SINE_FORCE_SHARE, SINE_PARTICIPATION
 from analytic.bridge.sources import is_unsourced
 from analytic.model import SectionModel
 

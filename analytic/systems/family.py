@@ -27,7 +27,6 @@ parameter, is an error naming its key.
 from __future__ import annotations
 
 import re
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,14 +35,10 @@ from typing import Any
 
 import numpy as np
 
+from analytic._toml import load_toml
 from analytic._validate import ParameterError, check_int, check_real, quoted
 from analytic.systems.expressions import CONSTANTS, FUNCTIONS, Expression, parse
 from analytic.systems.system import Harmonic, LinearSystem, SystemStack, check_phase
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["MAX_HARMONIC", "REQUIRED_PARAMETERS", "SystemFamily", "make_family", "read_system"]
 
@@ -276,17 +271,6 @@ def make_family(
     return family
 
 
-def _load(path: Path) -> dict[str, Any]:
-    try:
-        return tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ParameterError(f"system file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ParameterError(f"system file {str(path)!r} cannot be read: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"system file {str(path)!r} is not valid TOML: {exc}") from None
-
-
 def read_system(path: str | Path) -> SystemFamily:
     """Read a system file (the format of the module docstring) into a :class:`SystemFamily`.
 
@@ -298,7 +282,7 @@ def read_system(path: str | Path) -> SystemFamily:
         everything else.
     """
     p = Path(path)
-    data = _load(p)
+    data = load_toml(p, "system file")
     try:
         _unknown(data, _TOP_KEYS, "")
         system = data.get("system")

@@ -1,8 +1,8 @@
 """The bridge wing of the Monte Carlo half (docs/bridge.md): :func:`assess_bridge` runs every
 piece of a bridge file's assessment into one :class:`BridgeReport`.
 
-* :mod:`~sdesim.bridge.report` -- :func:`assess_bridge` and :class:`BridgeReport`;
-* :mod:`~sdesim.bridge.text` -- the report in words; :mod:`~sdesim.bridge.pdf` -- on one page;
+* :mod:`~sdesim.bridge.report` -- :func:`assess_bridge` and :class:`BridgeReport` (its JSON and
+  its text); :mod:`~sdesim.bridge.pdf` -- the report on one page;
 * :mod:`~sdesim.bridge.crowd` -- the Monte Carlo check of the combined critical crowd (eq. 8);
 * :mod:`~sdesim.bridge.synchrony` -- the synchrony model of Strogatz et al. (2005), its closed
   form; :mod:`~sdesim.bridge.synchrony_paths` -- its paths with jax;

@@ -33,7 +33,6 @@ from analytic.bridge.models import (
     synchrony_damped_critical_pedestrians,
 )
 from analytic.bridge.onsets import observed_onsets
-from analytic.bridge.runs import SynchronyInputs
 from sdesim.bridge.fragility_paths import peak_accelerations
 
 __all__ = [
@@ -195,33 +194,14 @@ def _walkers_record(bf: BridgeFile, mode: str, inputs: FragilityInputs) -> dict[
             "source": k_src if b.walker_model == "constant-k" else "Macdonald 2009 per walker",
         },
         "synchrony": {
-            "G_n": inputs.G_n,
-            "C_per_m_s": inputs.C_per_m_s,
-            "alpha_rad": inputs.alpha_rad,
-            "sigma_rad_s": inputs.sigma_rad_s,
-            "mean_rad_s": inputs.mean_rad_s,
-            "gamma": inputs.gamma,
+            **inputs.law_as_dict(),
             "sources": {k: v for k, v in src.items() if k.startswith(("synchrony.", "fragility."))},
         },
     }
 
 
 def _theory(bf: BridgeFile, mode: str, inputs: FragilityInputs) -> float:
-    b = bf.mode(mode)
-    s = SynchronyInputs(
-        mode,
-        inputs.G_n,
-        inputs.C_per_m_s,
-        inputs.alpha_rad,
-        inputs.sigma_rad_s,
-        inputs.mean_rad_s,
-        inputs.gamma,
-        2,
-        1.0,
-        inputs.dt_s,
-        None,
-    )
-    return synchrony_damped_critical_pedestrians(b.crowd_mode(), s)
+    return synchrony_damped_critical_pedestrians(bf.mode(mode).crowd_mode(), inputs)
 
 
 def fragility_curves(

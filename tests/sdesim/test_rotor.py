@@ -16,9 +16,10 @@ ETA = 0.005
 def _real_step(th, v, x, y, c, xi):
     """The step as it was written on (th, th', x, y) (schemes.StrangRotor until the complex
     layout), from the split step's formulas."""
-    v = v + (c.force - c.kick * th) * x
-    th, v = c.e11 * th + c.e12 * v, c.e21 * th + c.e22 * v
-    v = v + (c.force - c.kick * th) * x
+    s = c.split
+    v = v + (s.force - s.kick * th) * x
+    th, v = s.e11 * th + s.e12 * v, s.e21 * th + s.e22 * v
+    v = v + (s.force - s.kick * th) * x
     re = 1.0 + xi * xi * c.jump_c
     im = xi * c.jump_s
     rc = c.drift_c * re - c.drift_s * im
