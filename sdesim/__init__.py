@@ -18,13 +18,8 @@ The rooms behind them: :mod:`sdesim.driver` (the chunked, sharded driver), :mod:
 and :mod:`sdesim.systems` (the steps), :mod:`sdesim.noise`, :mod:`sdesim.estimators`,
 :mod:`sdesim.discrete`, :mod:`sdesim.validate`, :mod:`sdesim.bridge`, :mod:`sdesim.reproduce`
 (the paper's report; not imported here, it loads matplotlib) and the command line
-:mod:`sdesim.cli`.  Internals that an earlier version exported here (``resolve``, ``Params``,
-``plain_estimate``, ...) still resolve, with a DeprecationWarning naming their module.
+:mod:`sdesim.cli`.
 """
-
-import importlib
-import warnings
-from typing import Any
 
 from sdesim.bridge import (
     BridgeReport,
@@ -34,8 +29,6 @@ from sdesim.bridge import (
     SynchronyModel,
     assess_bridge,
     bridge_response,
-    critical_crowd_mc,
-    critical_crowd_theory,
     critical_pedestrians_mc,
     critical_pedestrians_theory,
     crowd_sweep,
@@ -77,8 +70,6 @@ __all__ = [
     "Validation",
     "assess_bridge",
     "bridge_response",
-    "critical_crowd_mc",
-    "critical_crowd_theory",
     "critical_pedestrians_mc",
     "critical_pedestrians_theory",
     "crowd_sweep",
@@ -98,44 +89,3 @@ __all__ = [
     "system_spectrum",
     "validate",
 ]
-
-#: Names an earlier version exported here, and the module each lives in (deprecated here).
-_MOVED = {
-    "NOISES": "sdesim.noise",
-    "GaussianNoise": "sdesim.noise",
-    "ThreePointNoise": "sdesim.noise",
-    "SCHEMES": "sdesim.schemes",
-    "EulerMaruyama": "sdesim.schemes",
-    "Milstein": "sdesim.schemes",
-    "Params": "sdesim.schemes",
-    "Scheme": "sdesim.schemes",
-    "StrangRotor": "sdesim.schemes",
-    "StrangSplit": "sdesim.schemes",
-    "get_scheme": "sdesim.schemes",
-    "resolve": "sdesim.schemes",
-    "StoppingRule": "sdesim.driver",
-    "PopulationLayout": "sdesim.estimators",
-    "TailDiagnostics": "sdesim.estimators",
-    "cloning_estimate": "sdesim.estimators",
-    "harmonics": "sdesim.estimators",
-    "least_squares_slope": "sdesim.estimators",
-    "needs_robust": "sdesim.estimators",
-    "plain_estimate": "sdesim.estimators",
-    "population_layout": "sdesim.estimators",
-    "tail_diagnostics": "sdesim.estimators",
-    "q_form": "sdesim.model",
-    "synchronised_gamma": "sdesim.model",
-    "step_matrix": "sdesim.discrete",
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _MOVED:
-        home = _MOVED[name]
-        warnings.warn(
-            f"sdesim.{name} is deprecated here: import it from {home}",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return getattr(importlib.import_module(home), name)
-    raise AttributeError(f"module 'sdesim' has no attribute {name!r}")

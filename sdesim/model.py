@@ -8,7 +8,7 @@ The pendulum angle ``th`` [rad] of the section model obeys::
 omega^2``).  Time is in the model's units and ``Omega`` is an angular frequency
 (docs/model.md).  Every scheme (:mod:`sdesim.schemes`), the discrete recursion
 (:mod:`sdesim.discrete`), the chunk programs (:mod:`sdesim.driver`) and the bridge response
-(:mod:`sdesim.response`) take the pieces of the equation from here; the functions act
+(:mod:`sdesim.bridge.response`) take the pieces of the equation from here; the functions act
 elementwise on numpy or jax arrays alike.
 """
 

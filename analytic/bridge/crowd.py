@@ -29,7 +29,6 @@ eta_eff(N) and omega_eff(N).  With m_p = 0 and c_p = -k it is eq. (1).
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cached_property
@@ -114,16 +113,6 @@ class CrowdMode:
         return arup_critical_pedestrians(
             self.frequency_hz, self.damping_ratio, self.modal_mass_kg, self.k, self.participation
         )
-
-    @property
-    def arup_crowd(self) -> float:
-        """Deprecated alias of :attr:`arup_critical_pedestrians`."""
-        warnings.warn(
-            "CrowdMode.arup_crowd is deprecated, use arup_critical_pedestrians",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return self.arup_critical_pedestrians
 
     @cached_property
     def _macdonald(self) -> Any:

@@ -15,16 +15,11 @@ The analytic pieces (the file, the section model, the walkers' damping, comfort)
 
 from typing import Any
 
-from sdesim.bridge.crowd import CriticalCrowdCheck, critical_crowd_mc, critical_pedestrians_mc
+from sdesim.bridge.crowd import CriticalCrowdCheck, critical_pedestrians_mc
 from sdesim.bridge.onset import CrowdSweep, crowd_sweep
 from sdesim.bridge.report import BridgeReport, assess_bridge
 from sdesim.bridge.response import BridgeResponse, bridge_response
-from sdesim.bridge.synchrony import (
-    SynchronyModel,
-    critical_crowd_theory,
-    critical_pedestrians_theory,
-    synchrony_from_table,
-)
+from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
 from sdesim.bridge.synchrony_paths import CrowdRun, simulate_crowd
 
 
@@ -46,12 +41,9 @@ __all__ = [
     "SynchronyModel",
     "assess_bridge",
     "bridge_response",
-    "critical_crowd_mc",
-    "critical_crowd_theory",
     "critical_pedestrians_mc",
     "critical_pedestrians_theory",
     "crowd_sweep",
     "plot_bridge",
     "simulate_crowd",
-    "synchrony_from_table",
 ]

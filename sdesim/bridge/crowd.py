@@ -19,12 +19,10 @@ import numpy as np
 
 from analytic._validate import ParameterError
 from analytic.bridge.crowd import CrowdMode, combined_critical_pedestrians
-from sdesim.bridge._renamed import old_attribute, renamed
 
 __all__ = [
     "CriticalCrowdCheck",
     "crossing_record",
-    "critical_crowd_mc",
     "critical_pedestrians_mc",
     "rate_zero_crossing",
 ]
@@ -49,8 +47,6 @@ class CriticalCrowdCheck:
     paths: int
     t_end_s: float
     runtime_s: float
-
-    t_end = old_attribute("CriticalCrowdCheck", "t_end", "t_end_s")
 
     @property
     def holds(self) -> bool:
@@ -124,19 +120,15 @@ def critical_pedestrians_mc(
     dt_s: float | None = None,
     seed: int = 0,
     progress: bool = False,
-    t_end: float | None = None,
-    dt: float | None = None,
 ) -> CriticalCrowdCheck:
     """Monte Carlo estimate of the combined model's critical crowd with its 95% interval.
 
     ``t_end_s`` [s] defaults to 40 damping times 1/eta, ``dt_s`` [s] to 1/40 of the crowd's
-    period (``t_end``, ``dt``: their deprecated old names).
+    period.
     """
     from analytic import growth_rate
     from sdesim.driver import simulate
 
-    t_end_s = renamed("critical_pedestrians_mc", "t_end", "t_end_s", t_end, t_end_s)
-    dt_s = renamed("critical_pedestrians_mc", "dt", "dt_s", dt, dt_s)
     n_star = combined_critical_pedestrians(mode, gamma)
     if not math.isfinite(n_star):
         raise ParameterError("no crowd destabilises this mode: nothing to check")
@@ -170,15 +162,3 @@ def critical_pedestrians_mc(
         t_end_s=t_end,
         runtime_s=float(sum(r.runtime_s for r in res)),
     )
-
-
-def critical_crowd_mc(mode: CrowdMode, gamma: float, **kw: Any) -> CriticalCrowdCheck:
-    """Deprecated alias of :func:`critical_pedestrians_mc`."""
-    import warnings
-
-    warnings.warn(
-        "critical_crowd_mc is deprecated, use critical_pedestrians_mc",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    return critical_pedestrians_mc(mode, gamma, **kw)

@@ -25,7 +25,6 @@ from typing import Any
 import numpy as np
 
 from analytic._validate import ParameterError, check_int
-from sdesim.bridge._renamed import old_attribute, renamed
 from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
 from sdesim.bridge.synchrony_paths import CrowdRun, simulate_crowd
 
@@ -77,8 +76,6 @@ class CrowdSweep:
     runtime_s: float
     runs: list[CrowdRun] = field(default_factory=list, repr=False)
     mode: str = ""
-
-    t_end = old_attribute("CrowdSweep", "t_end", "t_end_s")
 
     def as_dict(self) -> dict[str, Any]:
         return {
@@ -190,20 +187,16 @@ def crowd_sweep(
     seed: int = 0,
     threshold: float = 0.1,
     progress: Callable[[str], None] | None = None,
-    t_end: float | None = None,
-    dt: float | None = None,
 ) -> CrowdSweep:
     """Simulate eq. (1) over a crowd sweep (default 0.5-1.5 N_c, 11 crowds) and locate the
     onset of synchrony: where the late-time order parameter (:func:`late_excess`, averaged
     over paths) rises above the incoherent level by ``threshold``.
 
-    ``t_end_s`` [s] (default 600) and ``dt_s`` [s] (default 0.02): the runs' length and step
-    (``t_end``, ``dt``: their deprecated old names).  One seed per crowd (``seed + k``).
+    ``t_end_s`` [s] (default 600) and ``dt_s`` [s] (default 0.02): the runs' length and step.
+    One seed per crowd (``seed + k``).
     """
     from scipy import stats
 
-    t_end_s = renamed("crowd_sweep", "t_end", "t_end_s", t_end, t_end_s)
-    dt_s = renamed("crowd_sweep", "dt", "dt_s", dt, dt_s)
     t_end_s = 600.0 if t_end_s is None else t_end_s
     crowd = _sweep_crowds(m, pedestrians)
     t0 = time.perf_counter()

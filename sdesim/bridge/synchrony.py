@@ -22,20 +22,14 @@ for alpha = pi/2 and walkers' frequencies centred on Omega_0.  The simulation is
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
-from typing import Any
 
 from analytic._validate import ParameterError, check_positive, check_real
 from analytic.bridge import Bridge, SynchronyInputs
-from analytic.bridge.runs import read_synchrony
-from analytic.bridge.sources import SourceLog, Table
 
 __all__ = [
     "SynchronyModel",
-    "critical_crowd_theory",
     "critical_pedestrians_theory",
-    "synchrony_from_table",
 ]
 
 
@@ -131,37 +125,3 @@ def critical_pedestrians_theory(m: SynchronyModel) -> float:
     if abs(m.alpha - math.pi / 2) > 1e-9:
         raise ParameterError("synchrony.alpha must be pi/2 for the closed form (eq. 2)")
     return 2.0 * m.B * m.Omega0 / (math.pi * m.G * m.C * m.density_at_Omega0())
-
-
-def critical_crowd_theory(m: SynchronyModel) -> float:
-    """Deprecated alias of :func:`critical_pedestrians_theory`."""
-    warnings.warn(
-        "critical_crowd_theory is deprecated, use critical_pedestrians_theory",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    return critical_pedestrians_theory(m)
-
-
-def synchrony_from_table(
-    table: dict[str, Any], bridge: Any
-) -> tuple[SynchronyModel, dict[str, Any]]:
-    """Deprecated: the ``[synchrony]`` table of a bridge file for its mode ``bridge``, as
-    (model, the sweep's settings ``paths``, ``t_end``, ``dt``, ``pedestrians``).  Use
-    :func:`analytic.read_bridge_file` (its ``synchrony``) and :meth:`SynchronyModel.for_mode`.
-    """
-    warnings.warn(
-        "synchrony_from_table is deprecated: use analytic.read_bridge_file(path).synchrony "
-        "and SynchronyModel.for_mode",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    own = (str(table.get("mode", bridge.mode)),)
-    inputs = read_synchrony(Table(table, "synchrony", SourceLog({})), own)
-    settings = {
-        "paths": inputs.paths,
-        "t_end": inputs.t_end_s,
-        "dt": inputs.dt_s,
-        "pedestrians": inputs.pedestrians,
-    }
-    return SynchronyModel.for_mode(inputs, bridge), settings

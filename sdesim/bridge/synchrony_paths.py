@@ -19,7 +19,6 @@ import jax.numpy as jnp
 import numpy as np
 
 from analytic._validate import ParameterError, check_int, check_positive
-from sdesim.bridge._renamed import renamed
 from sdesim.bridge.synchrony import SynchronyModel
 from sdesim.driver.loops import Meter, drive
 from sdesim.driver.mesh import resolve_devices
@@ -165,16 +164,11 @@ def simulate_crowd(
     chunk: int = 64,
     dtype: str = "float64",
     devices: Any = None,
-    t_end: float | None = None,
-    dt: float | None = None,
 ) -> CrowdRun:
     """Simulate eq. (1) from rest (deck still, phases uniform, frequencies drawn per path).
 
-    ``t_end_s`` [s] (default 600) and ``dt_s`` [s] (default 0.02) are the run's length and step;
-    ``t_end`` and ``dt`` are their deprecated old names.
+    ``t_end_s`` [s] (default 600) and ``dt_s`` [s] (default 0.02) are the run's length and step.
     """
-    t_end_s = renamed("simulate_crowd", "t_end", "t_end_s", t_end, t_end_s)
-    dt_s = renamed("simulate_crowd", "dt", "dt_s", dt, dt_s)
     n = check_int("pedestrians", pedestrians, lo=1, hi=100_000)
     paths = check_int("paths", paths, lo=1)
     t_end_s = float(check_positive("t_end_s", 600.0 if t_end_s is None else t_end_s))

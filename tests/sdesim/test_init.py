@@ -1,6 +1,5 @@
-"""The package's front: ``__all__`` is the user's API; earlier exports warn and still work."""
+"""The package's front: ``__all__`` is the user's API."""
 
-import importlib
 import warnings
 
 import pytest
@@ -13,13 +12,6 @@ def test_every_public_name_resolves_and_internals_are_not_in_the_api():
         assert getattr(sdesim, name) is not None
     for internal in ("resolve", "Params", "plain_estimate", "harmonics", "StrangRotor"):
         assert internal not in sdesim.__all__
-
-
-@pytest.mark.parametrize("name", sorted(sdesim._MOVED))
-def test_a_moved_name_warns_and_is_its_modules(name):
-    with pytest.warns(DeprecationWarning, match=f"sdesim.{name} is deprecated"):
-        obj = getattr(sdesim, name)
-    assert obj is getattr(importlib.import_module(sdesim._MOVED[name]), name)
 
 
 def test_an_unknown_name_is_an_attribute_error():

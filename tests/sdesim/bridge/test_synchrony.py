@@ -37,16 +37,3 @@ def test_the_model_of_a_bridge_file_takes_the_modes_mass_frequency_and_damping()
     # the published M, B, K (the file's frequency and damping ratio are sqrt(K/M), B/2sqrt(KM))
     assert (m.M, m.B, m.K) == pytest.approx((1.13e5, 1.10e4, 4.73e6), rel=1e-9)
     assert (m.G, m.C, m.sigma, m.gamma) == (30.0, 16.0, 0.63, 0.0)
-
-
-def test_the_old_names_warn():
-    from sdesim.bridge.synchrony import critical_crowd_theory, synchrony_from_table
-
-    m = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=30.0, C=16.0)
-    with pytest.warns(DeprecationWarning, match="critical_pedestrians_theory"):
-        assert critical_crowd_theory(m) == critical_pedestrians_theory(m)
-    f = read_bridge_file(Path(sdesim.__file__).parent / "examples" / "strogatz2005.toml")
-    with pytest.warns(DeprecationWarning, match="read_bridge_file"):
-        model, settings = synchrony_from_table({"G_n": 30.0, "C_per_m_s": 16.0}, f.modes[0])
-    assert model == SynchronyModel.for_mode(f.synchrony, f.modes[0])
-    assert settings == {"paths": 32, "t_end": 600.0, "dt": 0.02, "pedestrians": None}

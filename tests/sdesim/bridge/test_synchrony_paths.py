@@ -47,15 +47,6 @@ def test_bad_settings_name_the_parameter():
         simulate_crowd(FAST, 100_000, paths=10_000, t_end_s=1e4)
 
 
-def test_the_old_keywords_warn_and_mean_the_same():
-    with pytest.warns(DeprecationWarning, match="t_end_s"):
-        a = simulate_crowd(FAST, 10, paths=4, t_end=4.0)
-    b = simulate_crowd(FAST, 10, paths=4, t_end_s=4.0)
-    np.testing.assert_array_equal(a.order, b.order)
-    with pytest.raises(ParameterError, match="give t_end_s only"):
-        simulate_crowd(FAST, 10, paths=4, t_end=4.0, t_end_s=4.0)
-
-
 def test_two_host_devices_give_the_same_paths(tmp_path):
     import os
     import subprocess

@@ -1,6 +1,0 @@
-"""Deprecated alias (the forced response): the bridge's Monte Carlo modules are one subpackage,
-:mod:`sdesim.bridge`; importing a name from here warns."""
-
-from sdesim.bridge._renamed import moved_module
-
-__getattr__ = moved_module("sdesim.response", ("sdesim.bridge.response",))
