@@ -6,7 +6,8 @@
 * :func:`transition_curves` -- eq. (16); :func:`averaged_boundary` -- its gamma > 0 analogue;
 * :func:`floquet_growth_rate` -- exact rate at gamma = 0;
 * :func:`hierarchy_growth_rate`, :func:`hierarchy_matrix` -- the moment hierarchy, eq. (21);
-* :func:`growth_rate` -- picks the right method;
+* :func:`growth_rate` -- the one entry for any system's mean-square rate (a
+  :class:`LinearSystem`, or eq. 8's five numbers): the solver chosen by structure and gamma;
 * :func:`moment_lyapunov_exponent` -- Lambda(p) for even p, the p-th moment hierarchy;
 * :func:`critical_b`, :func:`b_min`, :func:`stability_chart` -- Figs. 2-6;
 * :func:`read_modes`, :func:`assess_mode`, :func:`combined_critical_pedestrians`,
@@ -14,7 +15,7 @@
   (docs/bridge.md).
 
 * :mod:`analytic.systems` -- any linear system with a randomly phased parametric term:
-  :class:`LinearSystem`, :func:`read_system` (system files), :func:`system_growth_rate`,
+  :class:`LinearSystem`, :func:`mathieu` (eq. 8 as one), :func:`read_system` (system files),
   :func:`moment_exponent`, :func:`system_floquet`, :func:`system_chart`,
   :func:`least_critical` (docs/systems.md).
 
@@ -42,7 +43,14 @@ from analytic.bridge import (
     required_damping_ratio,
     stationary_response,
 )
-from analytic.chart import BMin, CriticalCurve, StabilityChart, b_min, critical_b, stability_chart
+from analytic.chart import (
+    LeastCritical,
+    SystemChart,
+    SystemCurve,
+    critical_curve,
+    least_critical,
+    system_chart,
+)
 from analytic.floquet import FloquetResult, floquet_growth_rate, monodromy
 from analytic.hierarchy import (
     HierarchyResult,
@@ -51,6 +59,14 @@ from analytic.hierarchy import (
     hierarchy_matrix,
     moment_matrices,
     spectral_abscissa,
+)
+from analytic.mathieu_chart import (
+    BMin,
+    CriticalCurve,
+    StabilityChart,
+    b_min,
+    critical_b,
+    stability_chart,
 )
 from analytic.model import SectionModel
 from analytic.moments import moment_lyapunov_exponent, pth_moment_matrix
@@ -64,24 +80,18 @@ from analytic.perturbation import (
 from analytic.rate import GrowthRate, growth_rate
 from analytic.systems import (
     Harmonic,
-    LeastCritical,
     LinearSystem,
-    SystemChart,
-    SystemCurve,
+    MathieuForm,
     SystemFamily,
     SystemFloquet,
-    SystemGrowthRate,
-    critical_curve,
     expected_Q,
-    least_critical,
     make_family,
-    mathieu_system,
+    mathieu,
+    mathieu_form,
     moment_exponent,
     read_system,
-    system_chart,
 )
 from analytic.systems import floquet as system_floquet
-from analytic.systems import growth_rate as system_growth_rate
 
 __all__ = [
     "Harmonic",
@@ -91,17 +101,17 @@ __all__ = [
     "SystemCurve",
     "SystemFamily",
     "SystemFloquet",
-    "SystemGrowthRate",
     "critical_curve",
     "expected_Q",
     "least_critical",
     "make_family",
-    "mathieu_system",
+    "MathieuForm",
+    "mathieu",
+    "mathieu_form",
     "moment_exponent",
     "read_system",
     "system_chart",
     "system_floquet",
-    "system_growth_rate",
     "Assessment",
     "BMin",
     "Bridge",

@@ -1,5 +1,5 @@
-"""Root-finding pieces shared by the stability charts: eq. (8)'s (:mod:`analytic.chart`) and any
-system's (:mod:`analytic.systems.chart`).
+"""Root-finding pieces shared by the stability charts: eq. (8)'s (:mod:`analytic.mathieu_chart`) and any
+system's (:mod:`analytic.chart`).
 
 A transition curve is the least y in a window at which a system loses stability, at each x.  It
 is found in three steps that do not depend on the system, only on a probe of it:

@@ -2,9 +2,9 @@
 
 - the built-in default at 16384 paths: >= 3e8 path-steps/s;
 - eq. (8) through the general-system path (``sdesim.simulate_system`` on
-  ``analytic.mathieu_system``) within 3x of the built-in default's path-steps/s, same run;
+  ``analytic.mathieu``) within 3x of the built-in default's path-steps/s, same run;
 - the four-state example (``sdesim/examples/systems/*.toml`` with n = 4): >= 2e7 path-steps/s;
-- the general hierarchy for n = 4 at truncation 20 (``analytic.systems.growth_rate``):
+- the general hierarchy for n = 4 at truncation 20 (``analytic.growth_rate``):
   < 1 s a point, its convergence check included.
 
 The general-system API is probed, not assumed: a row whose API is not there is "skipped" with
@@ -53,9 +53,9 @@ def _find(module: str, name: str) -> Any:
 
 #: Where each planned name may live, the brief's place first (the first one found is used).
 PLACES = {
-    "mathieu_system": ("analytic", "analytic.systems"),
+    "mathieu": ("analytic", "analytic.systems"),
     "read_system": ("analytic", "analytic.systems"),
-    "growth_rate": ("analytic.systems",),
+    "growth_rate": ("analytic",),
     "simulate_system": ("sdesim", "sdesim.systems"),
 }
 
@@ -93,18 +93,26 @@ def builtin(paths: int, t_end: int) -> tuple[dict, float]:
 
 def _general_call(system: Any, paths: int, t_end: int):
     simulate_system = _api("simulate_system")
-    # the plain estimator, as the built-in row's: the same work (auto might add a cloning run)
+    # the plain estimator, as the built-in row's: the same work (auto might add a cloning run);
+    # form "general": the general split step even for eq. (8), which auto would run on its own
     return lambda: simulate_system(
-        system, paths=paths, t_end=float(t_end), dt=DT, seed=0, progress=False, estimator="plain"
+        system,
+        paths=paths,
+        t_end=float(t_end),
+        dt=DT,
+        seed=0,
+        progress=False,
+        estimator="plain",
+        form="general",
     )
 
 
 def mathieu(paths: int, t_end: int, builtin_speed: float) -> dict:
     """Eq. (8) through the general path, over the built-in default's path-steps/s."""
     name = "eq. (8) through the general path / built-in default"
-    make = _api("mathieu_system")
+    make = _api("mathieu")
     if make is None or _api("simulate_system") is None:
-        note = _absent("mathieu_system", "simulate_system")
+        note = _absent("mathieu", "simulate_system")
         return _row(name, 1 / 3, "ratio", status="skipped", note=note)
     try:
         speed, r = _speed(_general_call(make(*PT), paths, t_end), paths, t_end)

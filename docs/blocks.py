@@ -302,8 +302,8 @@ def systems_examples() -> str:
     """Each example system at its file's values: Floquet and the hierarchy at gamma = 0 (the
     hierarchy after setting aside edge modes), the hierarchy at the file's gamma; the
     points files' analytic rates are what ``sdesim validate --system`` compares with."""
+    from analytic import growth_rate as rate
     from analytic.systems import floquet, moment_exponent, read_system
-    from analytic.systems import growth_rate as rate
 
     rows = [
         "| file | n | gamma = 0: Floquet | gamma = 0: hierarchy | at the file's gamma |",
@@ -349,7 +349,9 @@ def walkers_hof_gait() -> str:
     hof = WalkerPopulation(gait_frequency_hz=Normal(0.8, 0.0), absolute_share=1.0)
     (cross, *_) = damping_sign_changes_hz(hof, 0.1, 2.0)
     low = population_force(0.3, hof).damping_n_s_m
-    return f"`c_p` is negative from the low frequencies ({low:+.0f} N s/m at 0.3 Hz) to {cross:.2f} Hz"
+    return (
+        f"`c_p` is negative from the low frequencies ({low:+.0f} N s/m at 0.3 Hz) to {cross:.2f} Hz"
+    )
 
 
 @generator("onset-table")

@@ -274,8 +274,8 @@ def system_scheme_growth_rate(
 
     Examples
     --------
-    >>> from analytic import mathieu_system
-    >>> a = system_scheme_growth_rate(mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5), 0.05)
+    >>> from analytic import mathieu
+    >>> a = system_scheme_growth_rate(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), 0.05)
     >>> b = scheme_growth_rate("default", 0.005, 0.5, 0.1, 1.0, 0.5, 0.05)
     >>> abs(a - b) < 1e-12
     True

@@ -65,7 +65,7 @@ def _curve_to_top(w: np.ndarray, b: np.ndarray, top: float) -> tuple[np.ndarray,
 
 
 def plot_chart(chart: Any, ax: Any = None, *, title: str | None = None, legend: bool = True) -> Any:
-    """Draw a :class:`~analytic.chart.StabilityChart`: the unstable region shaded above the
+    """Draw a :class:`~analytic.mathieu_chart.StabilityChart`: the unstable region shaded above the
     transition curve found by root-finding (``fill_between`` on the curve itself, carried to the
     window's top), eq. (16) (for gamma <= :data:`EQ16_MAX_GAMMA`, b <= :data:`EQ16_MAX_B`) and,
     where it is valid, the averaging boundary overlaid, b_min marked and named in the title

@@ -13,7 +13,7 @@ import numpy as np
 from analytic._validate import check_positive
 from analytic.bridge.crowd import arup_critical_pedestrians
 from analytic.bridge.site import STEP_BAND_HZ, Bridge
-from analytic.chart import critical_b
+from analytic.mathieu_chart import critical_b
 from analytic.rate import growth_rate
 
 __all__ = ["Assessment", "DangerMap", "GammaVerdict", "assess", "danger_map"]

@@ -154,8 +154,8 @@ def floquet(system: LinearSystem, *, steps: int | None = None) -> SystemFloquet:
 
     Examples
     --------
-    >>> from analytic.systems import mathieu_system
-    >>> r = floquet(mathieu_system(0.005, 0.5, 0.1, 1.0, 0.0))   # docs/hierarchy.md: +0.019993
+    >>> from analytic.systems import mathieu
+    >>> r = floquet(mathieu(0.005, 0.5, 0.1, 1.0, 0.0))   # docs/hierarchy.md: +0.019993
     >>> round(r.growth_rate, 5), r.steps
     (0.01999, 400)
     """

@@ -166,8 +166,8 @@ def moment_matrix(
 
     Examples
     --------
-    >>> from analytic.systems import mathieu_system
-    >>> moment_matrix(mathieu_system(), 15).shape     # eq. (21)'s size 3 (2n + 1)
+    >>> from analytic.systems import mathieu
+    >>> moment_matrix(mathieu(), 15).shape     # eq. (21)'s size 3 (2n + 1)
     (93, 93)
     """
     p = check_moment_order(p)
@@ -244,8 +244,8 @@ def moment_exponent(
 
     Examples
     --------
-    >>> from analytic.systems import mathieu_system
-    >>> r = moment_exponent(mathieu_system(0.005, 0.5, 0.1, 1.0, 0.1))   # eq. (21): +0.017616
+    >>> from analytic.systems import mathieu
+    >>> r = moment_exponent(mathieu(0.005, 0.5, 0.1, 1.0, 0.1))   # eq. (21): +0.017616
     >>> round(r.growth_rate, 6), r.converged
     (0.017616, True)
     """

@@ -6,7 +6,7 @@ r"""A linear system with a randomly phased parametric term, validated (docs/syst
 
 with :math:`x \in \mathbb{R}^n`, integer harmonics :math:`k \ge 1` and the quadratic form
 :math:`Q = x^T S x` (S symmetric positive definite) whose mean growth rate is the mean-square
-rate.  Eq. (8) is the case n = 2 (:func:`mathieu_system`).
+rate.  Eq. (8) is the case n = 2 (:func:`analytic.systems.mathieu.mathieu`).
 
 :class:`SystemStack` is the same data for many points at once (a chart's grid), the form the
 solvers compute with; :class:`LinearSystem` is one point, with its name and parameter values.
@@ -25,7 +25,6 @@ from analytic._validate import (
     MAX_NOISE_RATIO,
     OMEGA_RANGE,
     ParameterError,
-    check_coefficients,
     check_int,
     check_real,
 )
@@ -36,7 +35,6 @@ __all__ = [
     "Harmonic",
     "LinearSystem",
     "SystemStack",
-    "mathieu_system",
 ]
 
 #: By the time-rescaling invariance (t -> s t multiplies A0, every A_k and B_k, Omega and
@@ -393,45 +391,3 @@ class LinearSystem:
         )
 
     __hash__ = None  # type: ignore[assignment]
-
-
-#: Q = th^2 + th th' + th'^2, the paper's quadratic form for eq. (8).
-MATHIEU_S = ((1.0, 0.5), (0.5, 1.0))
-
-
-def mathieu_system(
-    eta: float = 0.005,
-    omega: float = 0.5,
-    b: float = 0.1,
-    Omega: float = 1.0,
-    gamma: float = 0.5,
-    *,
-    name: str = "damped Mathieu oscillator",
-) -> LinearSystem:
-    r"""Eq. (8), :math:`\ddot\theta + \eta\dot\theta + \omega^2[1 + b\cos\psi]\theta = 0`, as a
-    :class:`LinearSystem` with :math:`x = (\theta, \dot\theta)`:
-
-    .. math::
-        A_0 = \begin{pmatrix}0 & 1\\ -\omega^2 & -\eta\end{pmatrix},\quad
-        A_1 = \begin{pmatrix}0 & 0\\ -\omega^2 b & 0\end{pmatrix},\quad
-        S = \begin{pmatrix}1 & 1/2\\ 1/2 & 1\end{pmatrix}
-
-    (so :math:`Q = \theta^2 + \theta\dot\theta + \dot\theta^2`).  The coefficients are checked
-    with eq. (8)'s own ranges; the defaults are those of ``sdesim/examples/systems/mathieu.toml``.
-
-    Examples
-    --------
-    >>> mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5).harmonics[0].cos.tolist()
-    [[0.0, 0.0], [-0.025, 0.0]]
-    """
-    e, w, bb, big, g = (float(x) for x in check_coefficients(eta, omega, b, Omega, gamma))
-    w2 = w * w
-    return LinearSystem(
-        A0=np.array([[0.0, 1.0], [-w2, -e]]),
-        harmonics=(Harmonic(1, np.array([[0.0, 0.0], [-w2 * bb, 0.0]])),),
-        Omega=big,
-        gamma=g,
-        S=np.array(MATHIEU_S),
-        name=name,
-        parameters={"eta": e, "omega": w, "b": bb, "Omega": big, "gamma": g},
-    )

@@ -70,7 +70,7 @@ def simulate(a: argparse.Namespace) -> Printed:
 
 
 def _simulate_system(a: argparse.Namespace, kw: dict[str, Any]) -> Printed:
-    from analytic.systems import growth_rate
+    from analytic import growth_rate
     from sdesim.systems import simulate_system
 
     if a.forced:

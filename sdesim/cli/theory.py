@@ -29,12 +29,11 @@ def add_rate(sub: Any) -> None:
 
 def rate(a: argparse.Namespace) -> Printed:
     from analytic import growth_rate
-    from analytic.systems import growth_rate as system_growth_rate
 
     if a.family is not None:
         if a.method == "averaged":
             raise ParameterError("--method = 'averaged' is eq. (8)'s: not with --system")
-        rs = system_growth_rate(a.family.system(), method=a.method, truncation=a.truncation)
+        rs = growth_rate(a.family.system(), method=a.method, truncation=a.truncation)
         return Printed(rs)
     r = growth_rate(a.eta, a.omega, a.b, a.Omega, a.gamma, method=a.method, truncation=a.truncation)
     return Printed(r, before=echo(a, "eta", "omega", "b", "Omega", "gamma"))
@@ -76,8 +75,7 @@ def add_bmin(sub: Any) -> None:
 
 
 def bmin(a: argparse.Namespace) -> Printed:
-    from analytic import b_min
-    from analytic.systems import least_critical
+    from analytic import b_min, least_critical
 
     if a.family is not None:
         least = least_critical(a.family, **_plane(a), truncation=a.truncation)
@@ -126,7 +124,7 @@ def _family_info(family: Any) -> dict[str, Any]:
 
 
 def _system_chart(a: argparse.Namespace) -> Printed:
-    from analytic.systems import system_chart
+    from analytic import system_chart
     from sdesim._io import provenance, save_figure, write_csv
     from sdesim.plots import plot_system_chart, plt
 

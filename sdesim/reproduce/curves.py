@@ -2,7 +2,7 @@
 curve's dips (the tongues' tips), the principal tongue's least b, its width at a depth, and a
 second scan above the curve for stability that returns.
 
-Each works on :class:`analytic.chart.CriticalCurve` / :class:`analytic.chart.StabilityChart`
+Each works on :class:`analytic.mathieu_chart.CriticalCurve` / :class:`analytic.mathieu_chart.StabilityChart`
 objects and refines what the curve's samples locate with the analytic half's own root-finding
 (``critical_b``, ``b_min``) or the checked growth rate (``growth_rate``).
 """
@@ -34,7 +34,7 @@ def curve_dips(curve: Any) -> np.ndarray:
 def principal_tip(bm: Any, eta: float, Omega: float, gamma: float) -> tuple[float, float]:
     """The principal tongue's least b and its omega [rad/s], ``(nan, nan)`` where the tongue
     has no tip of its own in the window (it has merged into the edge).  ``bm`` is a
-    :class:`analytic.chart.BMin` whose curve is searched; where its b_min is the principal
+    :class:`analytic.mathieu_chart.BMin` whose curve is searched; where its b_min is the principal
     tip it is returned, else the dip is refined between its grid neighbours by ``b_min``'s
     own bounded minimisation."""
     c = bm.curve

@@ -31,14 +31,14 @@ Rows = dict[str, list[Any]]
 @dataclass(frozen=True)
 class Fig2Data:
     """Fig. 2: Omega = 1, the transition curve per ``(gamma, eta)``
-    (:class:`analytic.chart.CriticalCurve` on :data:`FIG2_OMEGAS`)."""
+    (:class:`analytic.mathieu_chart.CriticalCurve` on :data:`FIG2_OMEGAS`)."""
 
     curves: dict[tuple[float, float], Any]
 
 
 @dataclass(frozen=True)
 class ChartsData:
-    """Figs. 3-5: the chart (:class:`analytic.chart.StabilityChart`) per gamma at one Omega,
+    """Figs. 3-5: the chart (:class:`analytic.mathieu_chart.StabilityChart`) per gamma at one Omega,
     and the second scan above each chart's curve (:class:`~sdesim.reproduce.curves.AboveScan`)."""
 
     number: int
@@ -60,7 +60,7 @@ class ChartsData:
 @dataclass(frozen=True)
 class Fig6Data:
     """Fig. 6, per Omega and one entry per gamma of :data:`FIG6_GAMMAS`: b_min
-    (:class:`analytic.chart.BMin`) on the paper's window (``paper``) and on the wide one
+    (:class:`analytic.mathieu_chart.BMin`) on the paper's window (``paper``) and on the wide one
     (``wide``); b_crit at omega = Omega/2 (``half``, NaN: stable up to b = 1); the principal
     tongue's least b and its omega (``tip``, from the wide window; NaN: no tip of its own)."""
 

@@ -18,7 +18,8 @@ from analytic._validate import ParameterError, check_real
 from analytic.systems import LinearSystem
 from sdesim.driver.api import ENSEMBLE, forwarded, run_ensemble
 from sdesim.driver.results import SimulationResult
-from sdesim.systems.points import system_points
+from sdesim.systems.points import ensemble_points, run_form
+from sdesim.systems.scheme import check_system_scheme
 
 __all__ = ["simulate_system", "simulate_systems"]
 
@@ -67,6 +68,7 @@ def simulate_systems(
     decide: bool = False,
     max_paths: int | None = None,
     max_seconds: float | None = None,
+    form: str = "auto",
 ) -> tuple[SimulationResult, ...]:
     """Growth rate of ``E[Q]``, ``Q = x^T S x``, for many systems of one dimension.
 
@@ -74,12 +76,15 @@ def simulate_systems(
     value a system (independent paths, grown on their own), as for
     :func:`sdesim.simulate_batch`.
     """
-    pts = system_points(systems, seed)
-    x0 = initial_state(x0, pts.structure.n)
-    out = run_ensemble(pts, x0, **forwarded(locals(), ENSEMBLE))
+    check_system_scheme(scheme)
+    pts = ensemble_points(systems, seed, form)
     items = [systems] if isinstance(systems, LinearSystem) else list(systems)
+    x0 = initial_state(x0, items[0].n)
+    out = run_ensemble(pts, x0, **forwarded(locals(), ENSEMBLE))
+    solvers = run_form(pts)
     return tuple(
-        dataclasses.replace(r, system=s.as_dict()) for r, s in zip(out, items, strict=True)
+        dataclasses.replace(r, system={**s.as_dict(), "form": solvers})
+        for r, s in zip(out, items, strict=True)
     )
 
 
@@ -105,6 +110,7 @@ def simulate_system(
     decide: bool = False,
     max_paths: int | None = None,
     max_seconds: float | None = None,
+    form: str = "auto",
 ) -> SimulationResult:
     """Monte Carlo growth rate of ``E[Q]`` for one linear system.
 
@@ -120,6 +126,9 @@ def simulate_system(
         the interval), ``'strang-3pt'`` or ``'strang'`` (Gaussian increments).
     noise : ``'auto'``, ``'three-point'`` or ``'gaussian'``.
     x0 : the initial state, n numbers (default ``(1, 0, ..., 0)``).
+    form : ``'auto'``: eq. (8)'s rotor step (:func:`sdesim.simulate`'s, bit for bit) where the
+        system has eq. (8)'s form and Q (:func:`sdesim.systems.points.ensemble_points`), the
+        general split step otherwise; ``'general'`` forces the general step (cross-checks).
     paths, t_end, dt, estimator, seed, dtype, save_every, progress, window, chunk, replicas,
     devices, target_halfwidth, decide, max_paths, max_seconds : as for :func:`sdesim.simulate`
         (``dt`` must resolve the fastest motion: ``max(rho(A0), k_max Omega) dt <= 0.5``).
@@ -127,16 +136,16 @@ def simulate_system(
     Returns
     -------
     SimulationResult, with ``params`` the system's parameter values and ``system`` its name,
-    dimension and parameters.
+    dimension, parameters and the step's ``form`` (``"mathieu"`` or ``"general"``).
 
     Examples
     --------
-    >>> from analytic import mathieu_system
-    >>> r = simulate_system(mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5), paths=256, t_end=100.0,
+    >>> from analytic import mathieu
+    >>> r = simulate_system(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), paths=256, t_end=100.0,
     ...                     progress=False)
     >>> r.variant, r.system["dimension"], r.ci95[0] < r.growth_rate < r.ci95[1]
     ('strang-3pt', 2, True)
     """
-    names = (*ENSEMBLE, "seed", "x0")
+    names = (*ENSEMBLE, "seed", "x0", "form")
     (res,) = simulate_systems([check_system(system)], **forwarded(locals(), names))
     return res

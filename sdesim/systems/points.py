@@ -8,6 +8,7 @@ non-zero.  Each point's seed, name and parameter values travel with it.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from typing import Any
 
@@ -15,10 +16,11 @@ import numpy as np
 
 from analytic._validate import ParameterError
 from analytic.systems import LinearSystem
-from sdesim.driver.points import Points, check_seeds
+from analytic.systems.mathieu import MATHIEU_S, MathieuForm, solver_form
+from sdesim.driver.points import Points, check_seeds, eq8_points
 from sdesim.systems.scheme import SystemParams, SystemShape
 
-__all__ = ["system_points", "fastest_frequency"]
+__all__ = ["ensemble_points", "fastest_frequency", "run_form", "system_points"]
 
 
 def _as_systems(systems: Any) -> list[LinearSystem]:
@@ -73,3 +75,32 @@ def system_points(systems: LinearSystem | Sequence[LinearSystem], seed: Any = 0)
     labels = tuple(dict(s.as_dict()["parameters"]) for s in items)
     fastest = np.array([fastest_frequency(s) for s in items])
     return Points(params, check_seeds(seed, P), labels, fastest, shape)
+
+
+def _eq8(system: LinearSystem, form: str) -> MathieuForm | None:
+    """Eq. (8)'s coefficients where its step may run the system: the form of eq. (8)
+    (:func:`analytic.systems.mathieu.solver_form`) and its Q, since the Monte Carlo's
+    renormalisation and its estimate of ``log E[Q]`` use S."""
+    eq8 = solver_form(system, form)
+    return eq8 if eq8 is not None and np.array_equal(system.S, MATHIEU_S) else None
+
+
+def ensemble_points(
+    systems: LinearSystem | Sequence[LinearSystem], seed: Any = 0, form: str = "auto"
+) -> Points:
+    """The one choice of Monte Carlo step for a run's systems: eq. (8)'s points (its rotor
+    step and its exact discrete rate) where every system has eq. (8)'s form and Q, the general
+    split step's (:func:`system_points`) otherwise.  Each point's ``labels`` are its system's
+    parameter values either way."""
+    items = _as_systems(systems)
+    forms = [_eq8(s, form) for s in items]
+    if not all(f is not None for f in forms):
+        return system_points(items, seed)
+    pts = eq8_points([f.coefficients for f in forms if f is not None], seed)
+    labels = tuple(dict(s.as_dict()["parameters"]) for s in items)
+    return dataclasses.replace(pts, labels=labels)
+
+
+def run_form(points: Points) -> str:
+    """``"mathieu"`` for eq. (8)'s step, ``"general"`` for the general split step."""
+    return "mathieu" if points.structure is None else "general"

@@ -310,6 +310,20 @@ SYSTEM_SCHEMES: dict[str, type[SystemSplit]] = {
 }
 
 
+#: The schemes a system takes, whichever step runs it (eq. 8's form runs on eq. 8's own).
+SYSTEM_SCHEME_NAMES = ("default", "strang-3pt", "strang")
+
+
+def check_system_scheme(scheme: Any) -> str:
+    """``scheme`` if a system takes it (``SYSTEM_SCHEME_NAMES``)."""
+    if scheme not in SYSTEM_SCHEME_NAMES:
+        raise ParameterError(
+            f"scheme = {scheme!r} is not allowed for a system: must be one of "
+            f"{', '.join(SYSTEM_SCHEME_NAMES)} (euler, milstein and yoshida4 are eq. (8)'s alone)"
+        )
+    return str(scheme)
+
+
 def resolve_system(
     scheme: str, noise: str, gamma: float, shape: SystemShape
 ) -> tuple[SystemSplit, Noise | None]:
@@ -319,12 +333,7 @@ def resolve_system(
     ``noise='gaussian'``); ``'strang'``: Gaussian noise; gamma = 0: no noise.  Eq. (8)'s other
     variants (``euler``, ``milstein``, ``yoshida4``) are written for eq. (8) alone.
     """
-    choices = ("default", "strang-3pt", "strang")
-    if scheme not in choices:
-        raise ParameterError(
-            f"scheme = {scheme!r} is not allowed for a system: must be one of "
-            f"{', '.join(choices)} (euler, milstein and yoshida4 are eq. (8)'s alone)"
-        )
+    check_system_scheme(scheme)
     noise = check_choice("noise", noise, NOISE_CHOICES)
     if gamma == 0.0:
         return SystemSplitDet(shape), None

@@ -71,8 +71,8 @@ def system_spectrum(
 
     Examples
     --------
-    >>> from analytic import mathieu_system
-    >>> r = system_spectrum(mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5), p=(0.0, 2.0),
+    >>> from analytic import mathieu
+    >>> r = system_spectrum(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), p=(0.0, 2.0),
     ...                     paths=256, t_end=200.0, progress=False)
     >>> r.Lambda_mc[0], round(r.Lambda[1], 6), r.system["dimension"]
     (0.0, -0.000171, 2)

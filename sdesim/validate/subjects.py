@@ -21,7 +21,6 @@ from analytic import (
 )
 from analytic.hierarchy import HierarchyResult
 from analytic.systems import LinearSystem
-from analytic.systems import growth_rate as system_growth_rate
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.driver import PARAM_NAMES, SimulationResult, simulate_batch
 from sdesim.schemes import get_scheme
@@ -107,8 +106,8 @@ class SystemSubject:
         return dict(self.system.as_dict()["parameters"])
 
     def analytic(self) -> AnalyticRate:
-        a = system_growth_rate(self.system)
-        h = a.details if a.method == "hierarchy" else None
+        a = growth_rate(self.system)
+        h = a.details[0] if a.method == "hierarchy" else None
         return AnalyticRate(float(a.growth_rate), a.method, bool(a.converged), h)
 
     def hierarchy(self, truncation: int) -> HierarchyResult:
@@ -117,10 +116,10 @@ class SystemSubject:
         return moment_exponent(self.system, 2, truncation, adaptive=False)
 
     def rate_at_gamma(self, gamma: float) -> float:
-        return float(system_growth_rate(self.system.with_values(gamma=gamma)).growth_rate)
+        return float(growth_rate(self.system.with_values(gamma=gamma)).growth_rate)
 
     def floquet_rate(self) -> float:
-        return float(system_growth_rate(self.system.with_values(gamma=0.0)).growth_rate)
+        return float(growth_rate(self.system.with_values(gamma=0.0)).growth_rate)
 
     def scheme_rate(self, variant: str, dt: float, noise: str) -> float | None:
         scheme = "default" if variant == "strang-det" else variant  # gamma = 0: no noise

@@ -22,7 +22,7 @@ def test_absent_api_is_skipped_with_its_names(monkeypatch):
     monkeypatch.setattr(T, "_find", lambda module, name: None)
     row = T.mathieu(64, 10, 1e8)
     assert row["status"] == "skipped" and row["value"] is None
-    assert "analytic.mathieu_system" in row["note"] and "sdesim.simulate_system" in row["note"]
+    assert "analytic.mathieu" in row["note"] and "sdesim.simulate_system" in row["note"]
     system, why = T.four_state()
     assert system is None and "analytic.read_system" in why
     assert T.four_state_hierarchy(None, why)["status"] == "skipped"
@@ -31,9 +31,9 @@ def test_absent_api_is_skipped_with_its_names(monkeypatch):
 
 def _api(simulate, rate=None, read=None):
     table = {
-        ("analytic", "mathieu_system"): lambda *p: SimpleNamespace(params=p),
+        ("analytic", "mathieu"): lambda *p: SimpleNamespace(params=p),
         ("sdesim", "simulate_system"): simulate,
-        ("analytic.systems", "growth_rate"): rate,
+        ("analytic", "growth_rate"): rate,
         ("analytic", "read_system"): read,
     }
     return lambda module, name: table.get((module, name))
@@ -62,7 +62,7 @@ def test_working_api_is_measured_against_the_builtin(monkeypatch):
     row = T.mathieu(64, 10, builtin_speed=1.0)
     assert row["status"] == "measured" and row["value"] == row["path_steps_per_s"]
     assert calls[0] == dict(
-        paths=64, t_end=10.0, dt=T.DT, seed=0, progress=False, estimator="plain"
+        paths=64, t_end=10.0, dt=T.DT, seed=0, progress=False, estimator="plain", form="general"
     )
     system = SimpleNamespace(dimension=4)
     assert T.four_state_hierarchy(system, "x.toml")["status"] == "measured"

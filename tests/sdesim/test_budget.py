@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sl
 
-from analytic import mathieu_system
+from analytic import mathieu
 from analytic.systems.generator import monomials, quadratic_weights
 from analytic.systems.hierarchy import moment_matrix
 from sdesim.budget import (
@@ -80,7 +80,7 @@ def test_a_drift_that_is_not_finite_is_not_measured():
 def _exact_log_mean_q(point: tuple[float, ...]) -> tuple[np.ndarray, float]:
     """log E[Q] on T from the hierarchy's exact flow (truncation 30, x(0) = (1, 0)), and its
     top eigenvalue: the analytic half, no Monte Carlo and no step."""
-    system = mathieu_system(*point)
+    system = mathieu(*point)
     M = moment_matrix(system, 30, 2)
     s = M.shape[0] // 61
     v = np.zeros(M.shape[0])

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import analytic
-from analytic import ParameterError
-from analytic.systems import growth_rate, read_system
-from analytic.systems.chart import critical_curve, least_critical, system_chart
+from analytic import ParameterError, growth_rate
+from analytic.chart import critical_curve, least_critical, system_chart
+from analytic.systems import read_system
 
 ROOT = Path(__file__).parents[3]
 EXAMPLES = ROOT / "sdesim" / "examples" / "systems"

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import analytic
-from analytic import ParameterError
-from analytic.systems import growth_rate, make_family, mathieu_system, read_system
+from analytic import ParameterError, growth_rate
+from analytic.systems import make_family, mathieu, read_system
 
 ROOT = Path(__file__).parents[3]
 EXAMPLES = ROOT / "sdesim" / "examples" / "systems"
@@ -39,8 +39,8 @@ def _write(tmp_path, text, name="sys.toml"):
 
 def test_the_shipped_mathieu_file_is_mathieu_system_with_its_defaults():
     fam = read_system(EXAMPLES / "mathieu.toml")
-    s, ref = fam.system(), mathieu_system()
-    # exact by construction: the file's -w1**2 and -w1**2 * b are mathieu_system's -(w * w) and
+    s, ref = fam.system(), mathieu()
+    # exact by construction: the file's -w1**2 and -w1**2 * b are mathieu's -(w * w) and
     # -(w * w * b), the same correctly rounded operations (w1 = 0.5: w1**2 = 0.25 exactly)
     np.testing.assert_array_equal(s.A0, ref.A0)
     assert s.harmonics == ref.harmonics

@@ -6,7 +6,7 @@ from scipy.integrate import solve_ivp
 
 import analytic
 from analytic import ParameterError
-from analytic.systems import Harmonic, LinearSystem, floquet, mathieu_system
+from analytic.systems import Harmonic, LinearSystem, floquet, mathieu
 from tests.analytic.systems.test_hierarchy import coupled
 
 
@@ -15,7 +15,7 @@ from tests.analytic.systems.test_hierarchy import coupled
     [(0.005, 0.5, 0.1, 1.0), (0.005, 1.5, 0.8, 1.0), (0.02, 0.3, 0.9, 0.8), (0.01, 2.7, 0.4, 1.3)],
 )
 def test_eq8_through_the_general_path_equals_the_builtin_floquet(point):
-    general = floquet(mathieu_system(*point, 0.0))
+    general = floquet(mathieu(*point, 0.0))
     builtin = analytic.floquet_growth_rate(*point, steps=general.steps)
     assert general.growth_rate == pytest.approx(float(builtin.growth_rate), abs=1e-10)
     np.testing.assert_allclose(
@@ -80,8 +80,8 @@ def test_renormalisation_keeps_a_huge_multiplier_finite():
 
 def test_floquet_needs_gamma_zero_and_sane_steps():
     with pytest.raises(ParameterError, match="Floquet needs gamma = 0"):
-        floquet(mathieu_system(gamma=0.1))
+        floquet(mathieu(gamma=0.1))
     with pytest.raises(ParameterError, match="steps = 4 is outside"):
-        floquet(mathieu_system(gamma=0.0), steps=4)
+        floquet(mathieu(gamma=0.0), steps=4)
     with pytest.raises(ParameterError, match="must be a LinearSystem"):
         floquet("mathieu")

@@ -6,9 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import analytic
-from analytic import ParameterError
-from analytic.systems import Harmonic, LinearSystem, growth_rate, mathieu_system, read_system
+from analytic import ParameterError, growth_rate
+from analytic.systems import Harmonic, LinearSystem, mathieu, read_system
 from tests.analytic.systems.test_hierarchy import REFERENCE, coupled
 
 EXAMPLES = Path(__file__).parents[3] / "sdesim" / "examples" / "systems"
@@ -17,15 +16,16 @@ NAMES = ["mathieu", "mathieu_hill", "coupled_oscillators", "footbridge_two_modes
 
 @pytest.mark.parametrize(("point", "quoted"), REFERENCE)
 def test_eq8_through_the_general_path_equals_the_builtin_rate(point, quoted):
-    general = growth_rate(mathieu_system(*point))
-    builtin = analytic.growth_rate(*point)
+    general = growth_rate(mathieu(*point), form="general")
+    builtin = growth_rate(*point)
+    assert (general.form, builtin.form) == ("general", "mathieu")
     assert general.method == builtin.method
     assert general.growth_rate == pytest.approx(builtin.growth_rate, abs=1e-10)
     assert general.converged and builtin.converged
 
 
 def test_as_dict_carries_the_contract_keys_and_the_system():
-    r = growth_rate(mathieu_system())
+    r = growth_rate(mathieu())
     d = r.as_dict()
     assert list(d) == [
         "growth_rate",
@@ -35,22 +35,23 @@ def test_as_dict_carries_the_contract_keys_and_the_system():
         "converged",
         "note",
         "system",
+        "form",
     ]
-    assert d["system"] == mathieu_system().as_dict()
+    assert d["system"] == mathieu().as_dict()
     assert (d["method"], d["truncation"], d["stable"]) == ("hierarchy", 15, True)
-    f = growth_rate(mathieu_system(gamma=0.0)).as_dict()
+    f = growth_rate(mathieu(gamma=0.0)).as_dict()
     assert (f["method"], f["truncation"], f["stable"]) == ("floquet", None, False)
-    assert "UNSTABLE; floquet" in growth_rate(mathieu_system(gamma=0.0)).format()
+    assert "UNSTABLE; floquet" in growth_rate(mathieu(gamma=0.0)).format()
 
 
 def test_method_choice_and_errors():
     with pytest.raises(ParameterError, match="method 'floquet' needs gamma = 0"):
-        growth_rate(mathieu_system(gamma=0.1), method="floquet")
-    with pytest.raises(ParameterError, match="method = 'averaged' is not allowed"):
-        growth_rate(mathieu_system(), method="averaged")
+        growth_rate(mathieu(gamma=0.1), method="floquet")
+    with pytest.raises(ParameterError, match="method = 'averaged' is eq. \\(8\\)'s"):
+        growth_rate(mathieu(), method="averaged", form="general")
     with pytest.raises(ParameterError, match="must be a LinearSystem"):
-        growth_rate(mathieu_system().as_dict())
-    h = growth_rate(mathieu_system(gamma=0.0), method="hierarchy")
+        growth_rate(mathieu().as_dict())
+    h = growth_rate(mathieu(gamma=0.0), method="hierarchy")
     assert h.method == "hierarchy" and h.converged
 
 
@@ -129,7 +130,7 @@ def test_time_rescaling_scales_the_rate(system, k):
     [
         read_system(EXAMPLES / "mathieu_hill.toml").system(),
         coupled(0.5, 0.0, 0.2, -0.2),
-        mathieu_system(0.005, 1.5, 0.8, 1.0, 0.0),  # with an edge mode for the hierarchy
+        mathieu(0.005, 1.5, 0.8, 1.0, 0.0),  # with an edge mode for the hierarchy
     ],
 )
 def test_a_change_of_coordinates_leaves_the_rate(system):

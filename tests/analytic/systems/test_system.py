@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from analytic import ParameterError
-from analytic.systems import Harmonic, LinearSystem, mathieu_system
+from analytic.systems import Harmonic, LinearSystem, mathieu
 from analytic.systems.system import MAX_ENTRY_RATIO, MAX_SPEED_RATIO
 
 A0 = [[0.0, 1.0], [-0.25, -0.005]]
@@ -41,7 +41,7 @@ def test_defaults_and_read_only_arrays():
 
 
 def test_mathieu_system_is_eq8():
-    s = mathieu_system(0.02, 0.3, 0.9, 0.8, 1.8)
+    s = mathieu(0.02, 0.3, 0.9, 0.8, 1.8)
     np.testing.assert_array_equal(s.A0, [[0, 1], [-0.09, -0.02]])
     # -(0.3 * 0.3) is -0.09 exactly in float64, and -(0.3 * 0.3 * 0.9) the same single rounding
     # as -0.09 * 0.9: exact by construction (rtol = 1e-15 is slack)
@@ -51,11 +51,11 @@ def test_mathieu_system_is_eq8():
     x = np.array([0.7, -1.3])  # Q = th^2 + th th' + th'^2
     assert x @ s.S @ x == pytest.approx(0.49 - 0.91 + 1.69)
     with pytest.raises(ParameterError, match="omega"):
-        mathieu_system(omega=-1.0)
+        mathieu(omega=-1.0)
 
 
 def test_with_values_revalidates_and_keeps_parameters_in_step():
-    s = mathieu_system()
+    s = mathieu()
     t = s.with_values(Omega=2.0)
     assert t.Omega == 2.0 and t.parameters["Omega"] == 2.0 and t.parameters["eta"] == 0.005
     u = s.with_values(A0=np.zeros((2, 2)))
@@ -67,20 +67,20 @@ def test_with_values_revalidates_and_keeps_parameters_in_step():
 
 
 def test_as_dict_and_format():
-    d = mathieu_system().as_dict()
+    d = mathieu().as_dict()
     assert d == {
         "name": "damped Mathieu oscillator",
         "dimension": 2,
         "parameters": {"eta": 0.005, "omega": 0.5, "b": 0.1, "Omega": 1.0, "gamma": 0.5},
     }
     assert make().as_dict()["parameters"] == {"Omega": 1.0, "gamma": 0.5}
-    assert "n = 2, harmonics k = 1" in mathieu_system().format()
+    assert "n = 2, harmonics k = 1" in mathieu().format()
 
 
 def test_equality_compares_every_field():
-    assert mathieu_system() == mathieu_system()
-    assert mathieu_system() != mathieu_system(b=0.2)
-    assert mathieu_system() != mathieu_system(name="other")
+    assert mathieu() == mathieu()
+    assert mathieu() != mathieu(b=0.2)
+    assert mathieu() != mathieu(name="other")
 
 
 @pytest.mark.parametrize(

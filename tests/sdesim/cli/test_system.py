@@ -3,7 +3,8 @@
 
 import pytest
 
-from analytic.systems import growth_rate, read_system
+from analytic import growth_rate
+from analytic.systems import read_system
 from sdesim.cli import main
 
 SYSTEM = "sdesim/examples/systems/coupled_oscillators.toml"

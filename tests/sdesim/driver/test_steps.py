@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from analytic import growth_rate, read_system
-from analytic.systems import growth_rate as system_growth_rate
 from sdesim import simulate
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.driver.api import STEP_SHARE
@@ -43,7 +42,7 @@ def test_the_step_part_of_the_coupled_example_covers_its_default_steps_bias():
 
     family = read_system(files("sdesim") / "examples" / "systems" / "coupled_oscillators.toml")
     system = family.system(Omega=1.7, r=1.0, gamma=0.1)
-    bias = abs(system_scheme_growth_rate(system, H) - system_growth_rate(system).growth_rate)
+    bias = abs(system_scheme_growth_rate(system, H) - growth_rate(system).growth_rate)
     assert bias > 5e-5  # the contrary: a bias no sampling interval of this size holds
     from sdesim import simulate_system
 

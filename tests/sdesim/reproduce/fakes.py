@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from analytic import critical_b, stability_chart
-from analytic.chart import BMin, CriticalCurve
+from analytic.mathieu_chart import BMin, CriticalCurve
 
 
 def curve(omega, b_crit) -> CriticalCurve:

@@ -7,8 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from analytic import growth_rate
 from analytic._validate import ParameterError
-from analytic.systems import growth_rate, mathieu_system, read_system
+from analytic.systems import mathieu, read_system
 from sdesim import simulate
 from sdesim.discrete import system_scheme_growth_rate
 from sdesim.systems import simulate_system, simulate_systems
@@ -23,14 +24,31 @@ def test_eq8_through_the_general_path_is_the_built_in_run():
     # carried over 2000 steps, path_rounding = 4e-11 (9e-16 seen), the rates to the slope of
     # that over the window (tests/conditioning.py), and the intervals coincide
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
-    r = simulate_system(mathieu_system(*p), paths=512, t_end=100.0, seed=3, **QUICK)
+    r = simulate_system(mathieu(*p), paths=512, t_end=100.0, seed=3, form="general", **QUICK)
     q = simulate(*p, paths=512, t_end=100.0, seed=3, **QUICK)
+    assert r.system["form"] == "general"
     curve = path_rounding(round(100.0 / 0.05))
     window = r.estimate.window[1] - r.estimate.window[0]
     np.testing.assert_allclose(r.log_mean_q, q.log_mean_q, rtol=0, atol=curve)
     assert abs(r.growth_rate - q.growth_rate) <= slope_rounding(curve, window)
     assert r.variant == q.variant == "strang-3pt"
     assert r.system["dimension"] == 2 and r.params["omega"] == 0.5
+
+
+def test_eq8s_form_runs_on_eq8s_own_step_bit_for_bit():
+    # the structure picks the rotor step: the run is simulate's own, every saved value equal;
+    # a system of the same form but another Q (S) keeps the general step, whose log E[Q]
+    # differs from eq. (8)'s by the forms' ratio
+    p = (0.005, 0.5, 0.1, 1.0, 0.5)
+    r = simulate_system(mathieu(*p), paths=256, t_end=50.0, seed=3, **QUICK)
+    q = simulate(*p, paths=256, t_end=50.0, seed=3, **QUICK)
+    assert r.system["form"] == "mathieu" and np.array_equal(r.log_mean_q, q.log_mean_q)
+    assert r.growth_rate == q.growth_rate and r.params == dict(
+        zip("eta omega b Omega gamma".split(), p, strict=True)
+    )
+    other = simulate_system(mathieu(*p).with_values(S=np.eye(2)), paths=256, t_end=50.0, **QUICK)
+    assert other.system["form"] == "general"
+    assert not np.allclose(other.log_mean_q, q.log_mean_q, atol=1e-3)
 
 
 @pytest.mark.parametrize(
@@ -67,7 +85,7 @@ def test_chunks_do_not_change_a_systems_run():
 
 
 def test_systems_with_their_own_seeds_are_their_single_runs():
-    system = mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5)
+    system = mathieu(0.005, 0.5, 0.1, 1.0, 0.5)
     kw = dict(paths=256, t_end=30.0, **QUICK)
     batch = simulate_systems([system, system], seed=[4, 9], **kw)
     one = simulate_system(system, seed=9, **kw)
@@ -96,7 +114,7 @@ def test_gamma_zero_runs_without_noise_and_holds_floquet():
 )
 def test_bad_input_names_itself(kw, match):
     with pytest.raises(ParameterError, match=match):
-        simulate_system(mathieu_system(), paths=64, t_end=10.0, **{**QUICK, **kw})
+        simulate_system(mathieu(), paths=64, t_end=10.0, **{**QUICK, **kw})
 
 
 def test_a_system_is_required():

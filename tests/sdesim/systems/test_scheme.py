@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analytic import hierarchy_growth_rate
+from analytic import growth_rate, hierarchy_growth_rate
 from analytic._validate import ParameterError
-from analytic.systems import Harmonic, LinearSystem, growth_rate, mathieu_system
+from analytic.systems import Harmonic, LinearSystem, mathieu
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.systems import resolve_system, system_points
 from tests.conditioning import recursion_rate_rounding
@@ -23,9 +23,7 @@ def test_eq8_as_a_system_has_the_default_steps_exact_rate(point):
     # recursion) agree to rounding: to the sum of the two rates' rounding bounds, each from the
     # condition of its recursion matrix's spectral radius (tests/conditioning.py; 4e-12 to
     # 1e-11 at these points, against differences of 4e-15 to 1e-13 seen)
-    a, da = recursion_rate_rounding(
-        lambda: system_scheme_growth_rate(mathieu_system(*point), 0.05), 0.05
-    )
+    a, da = recursion_rate_rounding(lambda: system_scheme_growth_rate(mathieu(*point), 0.05), 0.05)
     b, db = recursion_rate_rounding(lambda: scheme_growth_rate("default", *point, 0.05), 0.05)
     assert abs(a - b) <= da + db, (a - b, da + db)
 
@@ -53,7 +51,7 @@ def test_weak_order_two_where_the_kick_squares_to_non_zero():
 
 def test_a_zero_harmonic_changes_nothing():
     # a harmonic that is zero everywhere is a structural zero: same shape of step, same rate
-    base = mathieu_system(0.005, 0.5, 0.1, 1.0, 0.5)
+    base = mathieu(0.005, 0.5, 0.1, 1.0, 0.5)
     padded = base.with_values(
         harmonics=base.harmonics + (Harmonic(3, np.zeros((2, 2))),), parameters={}
     )
@@ -74,7 +72,7 @@ def test_a_zero_harmonic_changes_nothing():
 def test_the_recursion_approaches_the_hierarchy_for_eq8():
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
     ref = hierarchy_growth_rate(*p).growth_rate
-    assert abs(system_scheme_growth_rate(mathieu_system(*p), 0.05) - ref) < 3e-5
+    assert abs(system_scheme_growth_rate(mathieu(*p), 0.05) - ref) < 3e-5
 
 
 @pytest.mark.parametrize(
@@ -87,7 +85,7 @@ def test_the_recursion_approaches_the_hierarchy_for_eq8():
     ],
 )
 def test_variants(scheme, noise, gamma, variant):
-    shape = system_points(mathieu_system()).structure
+    shape = system_points(mathieu()).structure
     sch, law = resolve_system(scheme, noise, gamma, shape)
     assert sch.name == variant and (law is None) == (gamma == 0.0)
 
@@ -102,13 +100,13 @@ def test_variants(scheme, noise, gamma, variant):
     ],
 )
 def test_bad_variants_name_themselves(scheme, noise, match):
-    shape = system_points(mathieu_system()).structure
+    shape = system_points(mathieu()).structure
     with pytest.raises(ParameterError, match=match):
         resolve_system(scheme, noise, 0.5, shape)
 
 
 def test_systems_of_different_dimensions_do_not_share_a_run():
-    two = mathieu_system()
+    two = mathieu()
     four = LinearSystem(np.diag([-0.1, -0.2, -0.3, -0.4]), (), Omega=1.0, gamma=0.1)
     with pytest.raises(ParameterError, match="systems\\[1\\] has n = 4"):
         system_points([two, four])

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from analytic.systems import mathieu_system, moment_exponent, read_system
+from analytic.systems import mathieu, moment_exponent, read_system
 from sdesim import moment_spectrum
 from sdesim.systems import system_spectrum
 from tests.conditioning import path_rounding, slope_rounding
@@ -14,7 +14,7 @@ from tests.conditioning import path_rounding, slope_rounding
 def test_eq8_spectrum_through_the_general_path():
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
     kw = dict(p=(-1.0, 0.5, 2.0), paths=512, t_end=100.0, progress=False)
-    a = system_spectrum(mathieu_system(*p), **kw)
+    a = system_spectrum(mathieu(*p), **kw)
     b = moment_spectrum(*p, **kw)
     # the same paths by the same step written twice: log E[Q^(p/2)] (|p / 2| <= 1) of the two
     # agree to path_rounding over 2000 steps, each exponent to the slope of that over the

@@ -52,13 +52,13 @@ def test_a_systems_coarse_step_is_carried_by_the_interval():
 
 
 def test_a_wrong_system_rate_is_blamed_on_the_analytic_side(monkeypatch):
-    real = S.system_growth_rate
+    real = S.growth_rate
 
     def shifted(*p, **kw):
         a = real(*p, **kw)
         return dataclasses.replace(a, growth_rate=a.growth_rate + 5e-3)
 
-    monkeypatch.setattr(S, "system_growth_rate", shifted)
+    monkeypatch.setattr(S, "growth_rate", shifted)
     fam = read_system("sdesim/examples/systems/coupled_oscillators.toml")
     (c,) = validate([fam.system(Omega=1.2, gamma=0.3)], **QUICK)
     assert c.verdict == "disagree" and c.suspect == "analytic", c.diagnosis

@@ -1,6 +1,6 @@
 """validate() end to end: a point runs to the precision that decides it; systems too."""
 
-from analytic.systems import mathieu_system
+from analytic.systems import mathieu
 from sdesim.validate import validate
 from tests.conditioning import path_rounding, slope_rounding
 
@@ -16,7 +16,7 @@ def test_eq8_as_a_system_validates_like_the_built_in_point():
     p = (0.005, 0.5, 0.1, 1.0, 0.1)
     kw = dict(paths=256, t_end=300.0, progress=False, adaptive=False)
     (a,) = validate([p], **kw)
-    (b,) = validate([mathieu_system(*p)], **kw)
+    (b,) = validate([mathieu(*p)], **kw)
     assert a.verdict == b.verdict == "agree"
     # the same paths by the same step written twice (tests/sdesim/systems/test_api.py): the
     # rates agree to the slope of path_rounding over 6000 steps on the window, the second half
