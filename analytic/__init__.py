@@ -43,14 +43,8 @@ from analytic.bridge import (
     required_damping_ratio,
     stationary_response,
 )
-from analytic.chart import (
-    LeastCritical,
-    SystemChart,
-    SystemCurve,
-    critical_curve,
-    least_critical,
-    system_chart,
-)
+from analytic.chart import critical_curve, least_critical, system_chart
+from analytic.chart_results import LeastCritical, SystemChart, SystemCurve
 from analytic.floquet import FloquetResult, floquet_growth_rate, monodromy
 from analytic.hierarchy import (
     HierarchyResult,
@@ -77,7 +71,7 @@ from analytic.perturbation import (
     averaged_growth_rate,
     transition_curves,
 )
-from analytic.rate import GrowthRate, growth_rate
+from analytic.rate import GrowthRate, growth_rate, moment_exponent
 from analytic.systems import (
     Harmonic,
     LinearSystem,
@@ -88,7 +82,6 @@ from analytic.systems import (
     make_family,
     mathieu,
     mathieu_form,
-    moment_exponent,
     read_system,
 )
 from analytic.systems import floquet as system_floquet

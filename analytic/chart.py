@@ -14,80 +14,26 @@ sign at each x is the bottom's, with its stability read from the full spectrum t
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from analytic._blas import single_blas_thread
 from analytic._roots import first_unstable, refine_minimum
-from analytic._validate import ParameterError, check_int
+from analytic._validate import ParameterError, check_choice, check_int
+from analytic.chart_results import LeastCritical, SystemChart, SystemCurve
+from analytic.eq8_plane import eq8_chart, eq8_curve, eq8_least, eq8_plane
 from analytic.hierarchy import DEFAULT_TRUNCATION
 from analytic.rate import growth_rate
 from analytic.systems.family import SystemFamily
+from analytic.systems.mathieu import FORMS
 from analytic.systems.probe import Plane, check_window, make_plane, narrow, unstable_flags
 
-__all__ = ["LeastCritical", "SystemChart", "SystemCurve", "critical_curve", "least_critical"]
+__all__ = ["critical_curve", "least_critical", "system_chart"]
 
 #: A confirmed bracket's ends are within |dLambda/dy| xtol of the root, so the raw rates there
 #: must have the right signs up to this [1/s] (chart.py's slack).
 _SLACK = 1e-9
-
-
-@dataclass(frozen=True)
-class SystemCurve:
-    """The least y in a window at which a family loses mean-square stability, at each x.
-
-    Attributes
-    ----------
-    x, y : str
-        The parameters on the axes.
-    x_values : ndarray, shape (m,)
-    y_crit : ndarray, shape (m,)
-        Critical y (NaN where the window holds no instability; see ``found``).
-    found, confirmed : ndarray of bool, shape (m,)
-        Instability in the window; the full eigen-solve agrees at the bracket's ends.
-    method : str
-    y_range : tuple of float
-    truncation : int
-    values : dict
-        The other parameters' values (the family's defaults with the chart's overrides).
-    """
-
-    x: str
-    y: str
-    x_values: np.ndarray
-    y_crit: np.ndarray
-    found: np.ndarray
-    confirmed: np.ndarray
-    method: str
-    y_range: tuple[float, float]
-    truncation: int
-    values: Mapping[str, float]
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "x": self.x,
-            "y": self.y,
-            "x_values": self.x_values.tolist(),
-            "y_crit": [
-                float(v) if f else None for v, f in zip(self.y_crit, self.found, strict=True)
-            ],
-            "found": self.found.tolist(),
-            "confirmed": self.confirmed.tolist(),
-            "method": self.method,
-            "y_range": list(self.y_range),
-            "truncation": self.truncation,
-            "parameters": dict(self.values),
-        }
-
-    def format(self) -> str:
-        n, found = len(self.x_values), int(self.found.sum())
-        confirmed = int(self.confirmed[self.found].sum())
-        return (
-            f"critical {self.y} over {self.x} ({self.method}): found at {found} of {n} values of "
-            f"{self.x} in [{self.x_values[0]:g}, {self.x_values[-1]:g}], {confirmed} confirmed"
-        )
 
 
 def _curve(
@@ -139,6 +85,7 @@ def critical_curve(
     n_scan: int = 41,
     xtol: float | None = None,
     confirm: bool = True,
+    form: str = "auto",
 ) -> SystemCurve:
     """The critical y at each x: the least y in ``y_range`` at which the family's system is
     mean-square unstable (what :func:`analytic.critical_b` is for eq. 8, on any two axes).
@@ -176,62 +123,19 @@ def critical_curve(
     plane = make_plane(family, x, y, values, method, truncation, xs, np.array(y_rng))
     n_scan = check_int("n_scan", n_scan, lo=3)
     tol = 1e-6 * (y_rng[1] - y_rng[0]) if xtol is None else float(xtol)
+    eq8 = _eq8(family, x, y, values, (float(xs.min()), float(xs.max())), y_rng, form)
+    if eq8 is not None:
+        kw = dict(method=method, truncation=truncation, n_scan=n_scan, xtol=tol, confirm=confirm)
+        return eq8_curve(eq8, xs, y_rng, **kw)
     return _curve(plane, xs, y_rng, n_scan, tol, confirm)
 
 
-@dataclass(frozen=True)
-class LeastCritical:
-    """The least critical y over a window of x, and where it sits (b_min for eq. 8).
-
-    Attributes
-    ----------
-    y_min : float or None
-        The least critical y (None: no instability in the window).
-    x_at : float or None
-        The x where it is reached.
-    at_edge : bool
-        It sits on the window's edge in x (not at a tongue's bottom).
-    converged : bool
-        The checked growth rate changes sign across (x_at, y_min) (converged on both sides).
-    method : str
-    curve : SystemCurve
-        The scanned curve the minimum was refined from.
-    """
-
-    y_min: float | None
-    x_at: float | None
-    at_edge: bool
-    converged: bool
-    method: str
-    curve: SystemCurve
-
-    def as_dict(self) -> dict[str, Any]:
-        c = self.curve
-        return {
-            "x": c.x,
-            "y": c.y,
-            "y_min": self.y_min,
-            "x_at": self.x_at,
-            "at_edge": self.at_edge,
-            "converged": self.converged,
-            "method": self.method,
-            "x_range": [float(c.x_values[0]), float(c.x_values[-1])],
-            "y_range": list(c.y_range),
-            "parameters": dict(c.values),
-        }
-
-    def format(self) -> str:
-        c = self.curve
-        if self.y_min is None:
-            return (
-                f"no instability for {c.y} in [{c.y_range[0]:g}, {c.y_range[1]:g}] and {c.x} in "
-                f"[{c.x_values[0]:g}, {c.x_values[-1]:g}] ({self.method})"
-            )
-        where = "at the window's edge" if self.at_edge else "inside the window"
-        return (
-            f"least critical {c.y} = {self.y_min:.6g} at {c.x} = {self.x_at:.6g} ({where}; "
-            f"{self.method}, converged {self.converged})"
-        )
+def _eq8(family, x, y, values, x_window, y_window, form: str):
+    """Eq. (8)'s plane where ``form`` is ``auto`` and the plane is eq. (8)'s (omega, b) one
+    (:func:`analytic.eq8_plane.eq8_plane`), else None: the general solvers."""
+    if check_choice("form", form, FORMS) == "general":
+        return None
+    return eq8_plane(family, x, y, values, x_window, y_window)
 
 
 def _sign_change(plane: Plane, x: float, y: float, span: float) -> bool:
@@ -259,6 +163,7 @@ def least_critical(
     truncation: int = DEFAULT_TRUNCATION,
     n_x: int = 41,
     curve: SystemCurve | None = None,
+    form: str = "auto",
 ) -> LeastCritical:
     """The least critical y over a window of x, located by minimisation (b_min for eq. 8).
 
@@ -274,6 +179,11 @@ def least_critical(
     x_rng = check_window("x", x_range)
     y_rng = check_window("y", y_range)
     n_x = check_int("n_x", n_x, lo=3)
+    eq8 = _eq8(family, x, y, values, x_rng, y_rng, form)
+    if eq8 is not None:
+        return eq8_least(
+            eq8, x_rng, y_rng, curve, method=method, truncation=truncation, n_omega=n_x
+        )
     if curve is None:
         curve = critical_curve(
             family,
@@ -285,6 +195,7 @@ def least_critical(
             method=method,
             truncation=truncation,
             confirm=False,
+            form=form,
         )
     plane = make_plane(
         family,
@@ -317,49 +228,6 @@ def least_critical(
     return LeastCritical(y_min, x_at, edge, ok, curve.method, curve)
 
 
-@dataclass(frozen=True)
-class SystemChart:
-    """A mean-square stability chart of a family on the (x, y) plane.
-
-    Attributes
-    ----------
-    curve : SystemCurve
-        The critical y at each x, by root-finding.
-    least : LeastCritical
-        The least critical y and where it sits.
-    grid_x : ndarray, shape (m,)
-    grid_y : ndarray, shape (k,)
-    unstable : ndarray of bool, shape (m, k)
-        Shading: from the growth rate's sign when ``rates`` is computed, else from the probe
-        (the hierarchy determinant's sign against the window's bottom; Floquet's rate).
-    rates : ndarray or None, shape (m, k)
-        The raw growth rate on the grid, when asked for.
-    """
-
-    curve: SystemCurve
-    least: LeastCritical
-    grid_x: np.ndarray
-    grid_y: np.ndarray
-    unstable: np.ndarray
-    rates: np.ndarray | None
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "curve": self.curve.as_dict(),
-            "least_critical": self.least.as_dict(),
-            "grid_x": self.grid_x.tolist(),
-            "grid_y": self.grid_y.tolist(),
-            "unstable": self.unstable.tolist(),
-            "rates": None if self.rates is None else self.rates.tolist(),
-        }
-
-    def format(self) -> str:
-        share = float(np.mean(self.unstable))
-        return "\n".join(
-            [self.curve.format(), self.least.format(), f"unstable on {share:.0%} of the grid"]
-        )
-
-
 @single_blas_thread
 def system_chart(
     family: SystemFamily,
@@ -374,6 +242,7 @@ def system_chart(
     rates: bool = False,
     method: str = "auto",
     truncation: int = DEFAULT_TRUNCATION,
+    form: str = "auto",
 ) -> SystemChart:
     """Mean-square stability chart of a family over two of its parameters: the critical
     curve (``n_x`` values of x), the least critical y, and a shaded grid.
@@ -390,6 +259,10 @@ def system_chart(
     x_rng, y_rng = check_window("x", x_range), check_window("y", y_range)
     gx = check_int("grid[0]", grid[0], lo=2)
     gy = check_int("grid[1]", grid[1], lo=2)
+    eq8 = _eq8(family, x, y, values, x_rng, y_rng, form)
+    if eq8 is not None:
+        kw = dict(n_omega=n_x, grid=(gx, gy), rates=rates, method=method, truncation=truncation)
+        return eq8_chart(eq8, x_rng, y_rng, **kw)
     curve = critical_curve(
         family,
         x,
@@ -399,8 +272,9 @@ def system_chart(
         values=values,
         method=method,
         truncation=truncation,
+        form=form,
     )
-    least = least_critical(family, x, x_rng, y, y_rng, values=values, curve=curve)
+    least = least_critical(family, x, x_rng, y, y_rng, values=values, curve=curve, form=form)
     plane = make_plane(
         family, x, y, values, curve.method, curve.truncation, np.array(x_rng), np.array(y_rng)
     )

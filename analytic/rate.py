@@ -12,14 +12,20 @@ import numpy as np
 from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError, check_choice, check_coefficients, check_int
 from analytic.floquet import floquet_growth_rate
-from analytic.hierarchy import DEFAULT_TRUNCATION, MAX_TRUNCATION, hierarchy_growth_rate
+from analytic.hierarchy import (
+    DEFAULT_TRUNCATION,
+    MAX_TRUNCATION,
+    HierarchyResult,
+    hierarchy_growth_rate,
+)
+from analytic.moments import moment_lyapunov_exponent
 from analytic.perturbation import averaged_growth_rate
 from analytic.systems.floquet import FLOQUET_ATOL, floquet
-from analytic.systems.hierarchy import moment_exponent
+from analytic.systems.hierarchy import hierarchy_exponent
 from analytic.systems.mathieu import solver_form
 from analytic.systems.system import LinearSystem
 
-__all__ = ["METHODS", "GrowthRate", "growth_rate"]
+__all__ = ["METHODS", "GrowthRate", "growth_rate", "moment_exponent"]
 
 METHODS = ("auto", "hierarchy", "floquet", "averaged")
 
@@ -186,7 +192,7 @@ def _general_rate(system: LinearSystem, method: str, truncation: int) -> GrowthR
         note = _floquet_note(coarse.steps, fine.steps, diff, ok)
         rate = fine.growth_rate
         return GrowthRate(rate, rate < 0, "floquet", None, ok, (fine,), note, system, "general")
-    r = moment_exponent(system, 2, truncation)
+    r = hierarchy_exponent(system, 2, truncation)
     return GrowthRate(
         r.growth_rate,
         r.stable,
@@ -278,3 +284,57 @@ def growth_rate(
         )
     arrs = check_coefficients(eta, omega, b, Omega, gamma)
     return _mathieu_rates(arrs, choose_method(arrs[4], method), truncation)
+
+
+@single_blas_thread
+def moment_exponent(
+    system: LinearSystem,
+    p: int = 2,
+    truncation: int = DEFAULT_TRUNCATION,
+    *,
+    adaptive: bool = True,
+    max_truncation: int = 120,
+    form: str = "auto",
+) -> HierarchyResult:
+    r"""The p-th moment Lyapunov exponent :math:`\Lambda(p) = \lim_t t^{-1}\log E[Q^{p/2}]` of
+    a system, even p, from the p-th moment hierarchy (real top eigenvalue, no edge mode,
+    converged in the truncation); p = 2 is the mean-square rate of :math:`E[Q]`.
+
+    Eq. (8)'s form (``form="auto"``) is solved by eq. (8)'s banded p-th moment hierarchy
+    (:func:`analytic.moments.moment_lyapunov_exponent`), any other system by the general one
+    (:func:`analytic.systems.hierarchy.hierarchy_exponent`); ``form="general"`` forces the
+    general one.
+
+    Parameters
+    ----------
+    system : LinearSystem
+    p : int
+        Even moment degree, 2..``MAX_MOMENT``.
+    truncation : int
+        Starting truncation N in the Fourier order of psi.
+    adaptive : bool
+        Double N until converged (up to ``max_truncation``).
+    max_truncation : int
+    form : {"auto", "general"}
+
+    Returns
+    -------
+    HierarchyResult
+        ``growth_rate`` :math:`\Lambda(p)` [1/s].
+
+    Examples
+    --------
+    >>> from analytic.systems import mathieu
+    >>> r = moment_exponent(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), 4)   # eq. 8's hierarchy
+    >>> g = moment_exponent(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), 4, form="general")
+    >>> round(r.growth_rate, 6), abs(r.growth_rate - g.growth_rate) < 1e-10
+    (0.003688, True)
+    """
+    eq8 = solver_form(system, form)
+    if eq8 is None:
+        return hierarchy_exponent(
+            system, p, truncation, adaptive=adaptive, max_truncation=max_truncation
+        )
+    return moment_lyapunov_exponent(
+        p, *eq8.coefficients, truncation, adaptive=adaptive, max_truncation=max_truncation
+    )

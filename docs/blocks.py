@@ -303,7 +303,8 @@ def systems_examples() -> str:
     hierarchy after setting aside edge modes), the hierarchy at the file's gamma; the
     points files' analytic rates are what ``sdesim validate --system`` compares with."""
     from analytic import growth_rate as rate
-    from analytic.systems import floquet, moment_exponent, read_system
+    from analytic import moment_exponent
+    from analytic.systems import floquet, read_system
 
     rows = [
         "| file | n | gamma = 0: Floquet | gamma = 0: hierarchy | at the file's gamma |",

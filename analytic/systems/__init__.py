@@ -7,7 +7,7 @@
   parameters, from a system file (TOML; entries are arithmetic expressions);
 * :func:`mathieu`, :func:`mathieu_form` -- eq. (8) as a system, and the test of structure that
   picks eq. (8)'s fast solvers (``analytic.growth_rate`` takes any of these systems);
-* :func:`moment_exponent`, :func:`moment_matrix`, :func:`expected_Q` -- the p-th moment
+* :func:`hierarchy_exponent`, :func:`moment_matrix`, :func:`expected_Q` -- the p-th moment
   hierarchy for even p (p = 2: second moments);
 * :func:`floquet` -- the monodromy matrix's multipliers at gamma = 0;
 
@@ -17,7 +17,7 @@ call ``analytic.growth_rate``, the one entry, which sits above this package).
 
 from analytic.systems.family import SystemFamily, make_family, read_system
 from analytic.systems.floquet import SystemFloquet, floquet
-from analytic.systems.hierarchy import expected_Q, moment_exponent, moment_matrix
+from analytic.systems.hierarchy import expected_Q, hierarchy_exponent, moment_matrix
 from analytic.systems.mathieu import MathieuForm, mathieu, mathieu_form
 from analytic.systems.system import Harmonic, LinearSystem, SystemStack
 
@@ -33,7 +33,7 @@ __all__ = [
     "make_family",
     "mathieu",
     "mathieu_form",
-    "moment_exponent",
+    "hierarchy_exponent",
     "moment_matrix",
     "read_system",
 ]

@@ -40,7 +40,7 @@ from analytic.systems.system import LinearSystem, SystemStack
 __all__ = [
     "MAX_HIERARCHY_SIZE",
     "expected_Q",
-    "moment_exponent",
+    "hierarchy_exponent",
     "moment_matrix",
     "stack_moment_matrix",
 ]
@@ -213,7 +213,7 @@ def top_mode(M: np.ndarray, s: int) -> tuple[float, float, float, float]:
 
 
 @single_blas_thread
-def moment_exponent(
+def hierarchy_exponent(
     system: LinearSystem,
     p: int = 2,
     truncation: int = DEFAULT_TRUNCATION,
@@ -245,7 +245,7 @@ def moment_exponent(
     Examples
     --------
     >>> from analytic.systems import mathieu
-    >>> r = moment_exponent(mathieu(0.005, 0.5, 0.1, 1.0, 0.1))   # eq. (21): +0.017616
+    >>> r = hierarchy_exponent(mathieu(0.005, 0.5, 0.1, 1.0, 0.1))   # eq. (21): +0.017616
     >>> round(r.growth_rate, 6), r.converged
     (0.017616, True)
     """

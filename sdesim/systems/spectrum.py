@@ -13,7 +13,8 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from analytic.systems import LinearSystem, floquet, moment_exponent
+from analytic import moment_exponent
+from analytic.systems import LinearSystem, floquet
 from analytic.systems.hierarchy import max_truncation_for
 from sdesim.driver.config import make_config
 from sdesim.driver.mesh import resolve_devices

@@ -111,7 +111,7 @@ class SystemSubject:
         return AnalyticRate(float(a.growth_rate), a.method, bool(a.converged), h)
 
     def hierarchy(self, truncation: int) -> HierarchyResult:
-        from analytic.systems import moment_exponent
+        from analytic import moment_exponent
 
         return moment_exponent(self.system, 2, truncation, adaptive=False)
 

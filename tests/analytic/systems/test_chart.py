@@ -23,21 +23,53 @@ ETA = 0.005  # the Mathieu-Hill file's damping (Omega = 1)
 @pytest.mark.parametrize(("gamma", "w"), [(0.5, [0.45, 0.5, 0.55, 1.0]), (0.0, [0.5, 1.0])])
 def test_eq8_curve_through_the_general_path_equals_critical_b(gamma, w):
     w = np.array(w)
-    ours = critical_curve(MATHIEU, "w1", w, "b", (0.0, 1.0), values={"gamma": gamma}, xtol=1e-8)
+    kw = dict(values={"gamma": gamma}, xtol=1e-8)
+    ours = critical_curve(MATHIEU, "w1", w, "b", (0.0, 1.0), form="general", **kw)
     ref = analytic.critical_b(0.005, w, 1.0, gamma, xtol=1e-8)
-    assert ours.method == ref.method
+    assert ours.method == ref.method and ours.form == "general"
     np.testing.assert_array_equal(ours.found, ref.found)
     np.testing.assert_allclose(ours.y_crit, ref.b_crit, atol=1e-9, equal_nan=True)
     assert ours.confirmed[ours.found].all()
 
 
 def test_eq8_least_critical_equals_b_min():
-    ours = least_critical(MATHIEU, "w1", (0.45, 0.55), "b", (0.0, 1.0), n_x=3)
+    ours = least_critical(MATHIEU, "w1", (0.45, 0.55), "b", (0.0, 1.0), n_x=3, form="general")
     ref = analytic.b_min(0.005, 1.0, 0.5, omega_range=(0.45, 0.55), b_range=(0.0, 1.0), n_omega=3)
     # both minimise a root-found curve to xatol 1e-6 in omega: the least b agrees far closer
     assert ours.y_min == pytest.approx(ref.b_min, abs=1e-9)
     assert ours.x_at == pytest.approx(ref.omega_at, abs=2e-5)
     assert (ours.at_edge, ours.converged) == (ref.at_edge, ref.converged) == (False, True)
+
+
+def test_eq8s_plane_is_drawn_by_eq8s_solvers_bit_for_bit():
+    # the (w1, b) plane of the eq. (8) file is eq. (8)'s (omega, b) plane: the one entry hands
+    # it to critical_b, b_min and stability_chart, whose numbers come back unchanged
+    w = np.linspace(0.3, 1.1, 9)
+    curve = critical_curve(MATHIEU, "w1", w, "b", (0.0, 1.0))
+    ref = analytic.critical_b(0.005, w, 1.0, 0.5)
+    assert curve.form == "mathieu" and curve.as_dict()["form"] == "mathieu"
+    np.testing.assert_array_equal(curve.y_crit, ref.b_crit)
+    least = least_critical(MATHIEU, "w1", (0.45, 0.55), "b", (0.0, 1.0), n_x=5)
+    bmin = analytic.b_min(0.005, 1.0, 0.5, omega_range=(0.45, 0.55), n_omega=5)
+    assert (least.y_min, least.x_at) == (bmin.b_min, bmin.omega_at)
+    chart = analytic.system_chart(MATHIEU, "w1", (0.3, 0.7), "b", (0.0, 0.2), n_x=9, grid=(5, 3))
+    eq8 = analytic.stability_chart(
+        0.005, 1.0, 0.5, omega_range=(0.3, 0.7), b_range=(0.0, 0.2), n_omega=9, grid=(5, 3)
+    )
+    np.testing.assert_array_equal(chart.unstable, eq8.unstable)
+    assert chart.least.y_min == eq8.bmin.b_min and chart.curve.form == "mathieu"
+
+
+@pytest.mark.parametrize(
+    ("x", "y", "values"),
+    [("b", "w1", {}), ("Omega", "b", {}), ("w1", "eta", {"b": 0.1}), ("w1", "b", {"Omega": 1.5})],
+)
+def test_other_planes_of_the_eq8_file_take_the_general_solvers(x, y, values):
+    # only omega on x and b on y make eq. (8)'s plane; a moved Omega is still eq. (8)'s
+    lo, hi = (0.4, 0.6) if x != "b" else (0.05, 0.1)
+    ylo, yhi = (0.0, 0.2) if y != "w1" else (0.4, 0.6)
+    c = critical_curve(MATHIEU, x, np.linspace(lo, hi, 3), y, (ylo, yhi), values=values)
+    assert c.form == ("mathieu" if (x, y) == ("w1", "b") else "general")
 
 
 # First tongue of harmonic k (docs/systems.md): w = k Omega / 2, tip b_k = 4 eta / (k Omega)

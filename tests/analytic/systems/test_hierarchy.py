@@ -10,8 +10,8 @@ from analytic.systems import (
     Harmonic,
     LinearSystem,
     expected_Q,
+    hierarchy_exponent,
     mathieu,
-    moment_exponent,
     moment_matrix,
 )
 
@@ -42,7 +42,7 @@ def coupled(Omega=1.7, gamma=0.1, b12=0.2, b21=0.2):
 
 @pytest.mark.parametrize(("point", "quoted"), REFERENCE)
 def test_eq8_through_the_general_path_equals_eq21(point, quoted):
-    general = moment_exponent(mathieu(*point))
+    general = hierarchy_exponent(mathieu(*point))
     builtin = analytic.hierarchy_growth_rate(*point)
     assert general.growth_rate == pytest.approx(builtin.growth_rate, abs=1e-10)
     assert (general.converged, general.spurious, general.truncation) == (
@@ -59,7 +59,7 @@ def test_eq8_through_the_general_path_equals_eq21(point, quoted):
     [(REFERENCE[2][0], 4), (REFERENCE[5][0], 4), (REFERENCE[6][0], 4), (REFERENCE[5][0], 6)],
 )
 def test_pth_moment_of_eq8_equals_the_builtin_one(point, p):
-    general = moment_exponent(mathieu(*point), p)
+    general = hierarchy_exponent(mathieu(*point), p)
     builtin = analytic.moment_lyapunov_exponent(p, *point)
     assert general.growth_rate == pytest.approx(builtin.growth_rate, abs=1e-10)
     assert general.converged and builtin.converged
@@ -101,7 +101,7 @@ def test_real_form_spectrum_is_in_the_complex_vec_forms():
 
 def test_expected_Q_grows_at_the_rate_whatever_S():
     s = mathieu(0.005, 0.5, 0.1, 1.0, 0.3)
-    rate = moment_exponent(s).growth_rate
+    rate = hierarchy_exponent(s).growth_rate
     x0 = np.array([1.0, -0.3])
     S2 = np.array([[2.0, -0.7], [-0.7, 0.5]])
     t = np.array([0.0, 1500.0, 3000.0])
@@ -125,7 +125,7 @@ def test_time_derivative_of_expected_Q_at_zero_is_the_generator():
 
 def test_coupled_oscillators_hierarchy_numbers():
     # docs/systems.md: gamma = 0.1, sum type (b12 b21 > 0) at Omega = w1 + w2
-    r = moment_exponent(coupled(1.7, 0.1, 0.2, 0.2))
+    r = hierarchy_exponent(coupled(1.7, 0.1, 0.2, 0.2))
     assert r.converged and round(r.growth_rate, 5) == pytest.approx(0.11013, abs=1e-5)
 
 
@@ -141,14 +141,14 @@ def test_coupled_oscillators_hierarchy_numbers():
 )
 def test_bad_arguments(kw, match):
     with pytest.raises(ParameterError, match=match):
-        moment_exponent(mathieu(), **kw)
+        hierarchy_exponent(mathieu(), **kw)
 
 
 def test_a_hierarchy_too_large_is_refused():
     big = LinearSystem(-np.eye(6), (), 1.0, 0.1)
     with pytest.raises(ParameterError, match="too large for n = 6"):
-        moment_exponent(big, 12)
+        hierarchy_exponent(big, 12)
     with pytest.raises(ParameterError, match="must be a LinearSystem"):
-        moment_exponent((0.005, 0.5, 0.1, 1.0, 0.5))
+        hierarchy_exponent((0.005, 0.5, 0.1, 1.0, 0.5))
     with pytest.raises(ParameterError, match="x0"):
         expected_Q(mathieu(), [1.0], [1.0])

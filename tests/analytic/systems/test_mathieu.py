@@ -68,3 +68,15 @@ def test_a_forced_general_variant_and_a_bad_variant():
         growth_rate(s, form="fast")
     with pytest.raises(ParameterError, match="not both"):
         growth_rate(s, 0.5)
+
+
+@pytest.mark.parametrize("p", [2, 4, 6])
+def test_moment_exponents_of_eq8s_form_are_eq8s_and_agree_with_the_general_hierarchy(p):
+    from analytic import moment_exponent, moment_lyapunov_exponent
+
+    s = mathieu(*POINT)
+    fast, general = moment_exponent(s, p), moment_exponent(s, p, form="general")
+    assert fast.growth_rate == moment_lyapunov_exponent(p, *POINT).growth_rate
+    # two hierarchies built independently (eq. 8's banded one, the general Kronecker one)
+    assert general.growth_rate == pytest.approx(fast.growth_rate, abs=1e-10)
+    assert fast.converged and general.converged

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from analytic.systems import mathieu, moment_exponent, read_system
+from analytic import moment_exponent
+from analytic.systems import mathieu, read_system
 from sdesim import moment_spectrum
 from sdesim.systems import system_spectrum
 from tests.conditioning import path_rounding, slope_rounding
