@@ -259,7 +259,13 @@ def scheme_growth_rate(
 
 
 def system_scheme_growth_rate(
-    system: Any, dt: float, *, scheme: str = "default", noise: str = "auto", modes: int = 30
+    system: Any,
+    dt: float,
+    *,
+    scheme: str = "default",
+    noise: str = "auto",
+    modes: int = 30,
+    form: str = "auto",
 ) -> float:
     """Exact growth rate of ``E[Q]`` for a linear system's discrete split step with step ``dt``
     (:mod:`sdesim.systems.scheme`), by the same Fourier-mode recursion as
@@ -271,19 +277,28 @@ def system_scheme_growth_rate(
     dt : the time step.
     scheme, noise : as for :func:`sdesim.simulate_system`.
     modes : truncation ``K`` of the Fourier modes, ``|k| <= K``.
+    form : ``'auto'``: where the system runs on eq. (8)'s own step
+        (:func:`sdesim.systems.points.step_form`), that step's rate
+        (:func:`scheme_growth_rate`, bit for bit); ``'general'``: the general split step's.
 
     Examples
     --------
     >>> from analytic import mathieu
-    >>> a = system_scheme_growth_rate(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), 0.05)
+    >>> s = mathieu(0.005, 0.5, 0.1, 1.0, 0.5)
+    >>> a = system_scheme_growth_rate(s, 0.05, form="general")   # two steps written apart
     >>> b = scheme_growth_rate("default", 0.005, 0.5, 0.1, 1.0, 0.5, 0.05)
-    >>> abs(a - b) < 1e-12
-    True
+    >>> abs(a - b) < 1e-12, system_scheme_growth_rate(s, 0.05) == b
+    (True, True)
     """
-    from sdesim.systems.points import system_points
+    from sdesim.systems.points import step_form, system_points
+    from sdesim.systems.scheme import check_system_scheme
 
     check_positive("dt", dt)
     k_max = check_int("modes", modes, lo=4, hi=400)
+    eq8 = step_form(system, form)
+    if eq8 is not None:
+        check_system_scheme(scheme)
+        return scheme_growth_rate(scheme, *eq8.coefficients, dt, modes=k_max, noise=noise)
     pts = system_points(system)
     sch, law = pts.structure.resolve(scheme, noise, float(system.gamma))
     return float(recursion_rates(sch, law, pts.params, pts.structure.n, dt, k_max)[0])

@@ -20,7 +20,7 @@ from analytic.systems.mathieu import MATHIEU_S, MathieuForm, solver_form
 from sdesim.driver.points import Points, check_seeds, eq8_points
 from sdesim.systems.scheme import SystemParams, SystemShape
 
-__all__ = ["ensemble_points", "fastest_frequency", "run_form", "system_points"]
+__all__ = ["ensemble_points", "fastest_frequency", "run_form", "step_form", "system_points"]
 
 
 def _as_systems(systems: Any) -> list[LinearSystem]:
@@ -77,7 +77,7 @@ def system_points(systems: LinearSystem | Sequence[LinearSystem], seed: Any = 0)
     return Points(params, check_seeds(seed, P), labels, fastest, shape)
 
 
-def _eq8(system: LinearSystem, form: str) -> MathieuForm | None:
+def step_form(system: LinearSystem, form: str = "auto") -> MathieuForm | None:
     """Eq. (8)'s coefficients where its step may run the system: the form of eq. (8)
     (:func:`analytic.systems.mathieu.solver_form`) and its Q, since the Monte Carlo's
     renormalisation and its estimate of ``log E[Q]`` use S."""
@@ -93,7 +93,7 @@ def ensemble_points(
     split step's (:func:`system_points`) otherwise.  Each point's ``labels`` are its system's
     parameter values either way."""
     items = _as_systems(systems)
-    forms = [_eq8(s, form) for s in items]
+    forms = [step_form(s, form) for s in items]
     if not all(f is not None for f in forms):
         return system_points(items, seed)
     pts = eq8_points([f.coefficients for f in forms if f is not None], seed)
