@@ -23,7 +23,8 @@ def test_eq8_as_a_system_has_the_default_steps_exact_rate(point):
     # recursion) agree to rounding: to the sum of the two rates' rounding bounds, each from the
     # condition of its recursion matrix's spectral radius (tests/conditioning.py; 4e-12 to
     # 1e-11 at these points, against differences of 4e-15 to 1e-13 seen)
-    a, da = recursion_rate_rounding(lambda: system_scheme_growth_rate(mathieu(*point), 0.05), 0.05)
+    general = lambda: system_scheme_growth_rate(mathieu(*point), 0.05, form="general")  # noqa: E731
+    a, da = recursion_rate_rounding(general, 0.05)
     b, db = recursion_rate_rounding(lambda: scheme_growth_rate("default", *point, 0.05), 0.05)
     assert abs(a - b) <= da + db, (a - b, da + db)
 
@@ -72,7 +73,7 @@ def test_a_zero_harmonic_changes_nothing():
 def test_the_recursion_approaches_the_hierarchy_for_eq8():
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
     ref = hierarchy_growth_rate(*p).growth_rate
-    assert abs(system_scheme_growth_rate(mathieu(*p), 0.05) - ref) < 3e-5
+    assert abs(system_scheme_growth_rate(mathieu(*p), 0.05, form="general") - ref) < 3e-5
 
 
 @pytest.mark.parametrize(
