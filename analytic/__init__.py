@@ -15,7 +15,7 @@
   (docs/bridge.md).
 
 * :mod:`analytic.systems` -- any linear system with a randomly phased parametric term:
-  :class:`LinearSystem`, :func:`mathieu` (eq. 8 as one), :func:`read_system` (system files),
+  :class:`LinearSystem`, :func:`mathieu` (eq. 8 as one), :func:`read_family` (system files),
   :func:`moment_exponent`, :func:`system_floquet`, :func:`system_chart`,
   :func:`least_critical` (docs/systems.md).
 
@@ -82,7 +82,7 @@ from analytic.systems import (
     make_family,
     mathieu,
     mathieu_form,
-    read_system,
+    read_family,
 )
 from analytic.systems import floquet as system_floquet
 
@@ -102,7 +102,7 @@ __all__ = [
     "mathieu",
     "mathieu_form",
     "moment_exponent",
-    "read_system",
+    "read_family",
     "system_chart",
     "system_floquet",
     "Assessment",

@@ -63,7 +63,7 @@ def check_moment_order(p: int) -> int:
 
 
 def pth_moment_matrix(
-    p: int, eta: float, omega: float, b: float, Omega: float, gamma: float, truncation: int
+    eta: float, omega: float, b: float, Omega: float, gamma: float, p: int, truncation: int
 ) -> np.ndarray:
     """The truncated p-th moment hierarchy, a complex matrix of size ``(p+1)(2n+1)``.
 
@@ -101,18 +101,18 @@ def _edge_weight(vec: np.ndarray, n: int, size: int) -> float:
 
 
 def _top_mode(p, eta, omega, b, Omega, gamma, n):
-    vals, vecs = np.linalg.eig(pth_moment_matrix(p, eta, omega, b, Omega, gamma, n))
+    vals, vecs = np.linalg.eig(pth_moment_matrix(eta, omega, b, Omega, gamma, p, n))
     return accept_top(vals, vecs, lambda v: _edge_weight(v, n, p + 1))
 
 
 @single_blas_thread
 def moment_lyapunov_exponent(
-    p: int,
     eta: float,
     omega: float,
     b: float,
     Omega: float,
     gamma: float,
+    p: int = 2,
     truncation: int = DEFAULT_TRUNCATION,
     *,
     adaptive: bool = True,
@@ -123,8 +123,8 @@ def moment_lyapunov_exponent(
 
     Parameters
     ----------
-    p : even integer, 2..:data:`MAX_MOMENT`; p = 2 is the mean-square rate.
     eta, omega, b, Omega, gamma : coefficients of eq. (8) (model units).
+    p : even integer, 2..:data:`MAX_MOMENT`; p = 2 is the mean-square rate.
     truncation : starting truncation n in the Fourier order of psi.
     adaptive : raise n until converged (up to ``max_truncation``).
 
@@ -134,10 +134,10 @@ def moment_lyapunov_exponent(
 
     Examples
     --------
-    >>> r = moment_lyapunov_exponent(2, 0.005, 0.5, 0.1, 1.0, 0.1)  # eq. (21): +0.017616
+    >>> r = moment_lyapunov_exponent(0.005, 0.5, 0.1, 1.0, 0.1, 2)  # eq. (21): +0.017616
     >>> round(r.growth_rate, 6), r.converged
     (0.017616, True)
-    >>> moment_lyapunov_exponent(4, 0.005, 0.5, 0.1, 1.0, 0.5).growth_rate > 0  # 2nd decays
+    >>> moment_lyapunov_exponent(0.005, 0.5, 0.1, 1.0, 0.5, 4).growth_rate > 0  # 2nd decays
     True
     """
     p = check_moment_order(p)
@@ -159,11 +159,11 @@ def _top_real(p, eta, omega, b, Omega, gamma, n) -> float:
 
 @single_blas_thread
 def moment_boundary(
-    p: int,
     eta: float,
     omegas: np.ndarray,
     Omega: float,
     gamma: float,
+    p: int,
     b_range: tuple[float, float] = (0.0, 1.0),
     truncation: int = DEFAULT_TRUNCATION,
 ) -> np.ndarray:

@@ -336,5 +336,5 @@ def moment_exponent(
             system, p, truncation, adaptive=adaptive, max_truncation=max_truncation
         )
     return moment_lyapunov_exponent(
-        p, *eq8.coefficients, truncation, adaptive=adaptive, max_truncation=max_truncation
+        *eq8.coefficients, p, truncation, adaptive=adaptive, max_truncation=max_truncation
     )

@@ -54,7 +54,7 @@ def _find(module: str, name: str) -> Any:
 #: Where each planned name may live, the brief's place first (the first one found is used).
 PLACES = {
     "mathieu": ("analytic", "analytic.systems"),
-    "read_system": ("analytic", "analytic.systems"),
+    "read_family": ("analytic", "analytic.systems"),
     "growth_rate": ("analytic",),
     "simulate_system": ("sdesim", "sdesim.systems"),
 }
@@ -125,9 +125,9 @@ def mathieu(paths: int, t_end: int, builtin_speed: float) -> dict:
 def four_state() -> tuple[Any, str]:
     """The four-state footbridge example (issue 20's "four-state example"; else the first
     example with four states), and its file name (or None and why)."""
-    read = _api("read_system")
+    read = _api("read_family")
     if read is None:
-        return None, _absent("read_system")
+        return None, _absent("read_family")
     for path in sorted(SYSTEMS.glob("*.toml"), key=lambda p: ("footbridge" not in p.name, p.name)):
         try:
             system = read(str(path)).system()

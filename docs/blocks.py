@@ -304,14 +304,14 @@ def systems_examples() -> str:
     points files' analytic rates are what ``sdesim validate --system`` compares with."""
     from analytic import growth_rate as rate
     from analytic import moment_exponent
-    from analytic.systems import floquet, read_system
+    from analytic.systems import floquet, read_family
 
     rows = [
         "| file | n | gamma = 0: Floquet | gamma = 0: hierarchy | at the file's gamma |",
         "|---|---|---|---|---|",
     ]
     for name in SYSTEM_EXAMPLES:
-        fam = read_system(ROOT / "sdesim" / "examples" / "systems" / f"{name}.toml")
+        fam = read_family(ROOT / "sdesim" / "examples" / "systems" / f"{name}.toml")
         s = fam.system()
         s0 = s.with_values(gamma=0.0)
         fl = float(floquet(s0).growth_rate)

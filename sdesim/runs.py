@@ -76,7 +76,7 @@ def load_run(path: str | Path) -> dict[str, Any]:
     return out
 
 
-def plot_run(r: Any, path: str | Path, *, analytic_rate: float | None = None) -> Path:
+def plot_run(path: str | Path, r: Any, *, analytic_rate: float | None = None) -> Path:
     """log E[Q](t) with the fitted slope (and the analytic one) over the fitting window."""
     from sdesim.plots import plt
 

@@ -3,7 +3,7 @@
     x' = [A0 + sum_k (A_k cos k psi + B_k sin k psi)] x,   psi = Omega t + phi + gamma W(t)
 
 * :class:`LinearSystem`, :class:`Harmonic` -- one system, validated;
-* :class:`SystemFamily`, :func:`read_system`, :func:`make_family` -- systems over named
+* :class:`SystemFamily`, :func:`read_family`, :func:`make_family` -- systems over named
   parameters, from a system file (TOML; entries are arithmetic expressions);
 * :func:`mathieu`, :func:`mathieu_form` -- eq. (8) as a system, and the test of structure that
   picks eq. (8)'s fast solvers (``analytic.growth_rate`` takes any of these systems);
@@ -15,7 +15,7 @@ The stability charts over any two parameters of a family are :mod:`analytic.char
 call ``analytic.growth_rate``, the one entry, which sits above this package).
 """
 
-from analytic.systems.family import SystemFamily, make_family, read_system
+from analytic.systems.family import SystemFamily, make_family, read_family
 from analytic.systems.floquet import SystemFloquet, floquet
 from analytic.systems.hierarchy import expected_Q, hierarchy_exponent, moment_matrix
 from analytic.systems.mathieu import MathieuForm, mathieu, mathieu_form
@@ -35,5 +35,5 @@ __all__ = [
     "mathieu_form",
     "hierarchy_exponent",
     "moment_matrix",
-    "read_system",
+    "read_family",
 ]

@@ -40,7 +40,7 @@ from analytic._validate import ParameterError, check_int, check_real, quoted
 from analytic.systems.expressions import CONSTANTS, FUNCTIONS, Expression, parse
 from analytic.systems.system import Harmonic, LinearSystem, SystemStack, check_phase
 
-__all__ = ["MAX_HARMONIC", "REQUIRED_PARAMETERS", "SystemFamily", "make_family", "read_system"]
+__all__ = ["MAX_HARMONIC", "REQUIRED_PARAMETERS", "SystemFamily", "make_family", "read_family"]
 
 #: The phase's parameters every family names.
 REQUIRED_PARAMETERS = ("Omega", "gamma")
@@ -271,7 +271,7 @@ def make_family(
     return family
 
 
-def read_system(path: str | Path) -> SystemFamily:
+def read_family(path: str | Path) -> SystemFamily:
     """Read a system file (the format of the module docstring) into a :class:`SystemFamily`.
 
     Raises

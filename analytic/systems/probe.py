@@ -78,7 +78,7 @@ def make_plane(
     """Check the axes' names, the other values and the method (``auto``: Floquet where gamma
     is 0 on the whole chart, ``xs``/``ys`` being the axes' values when gamma is one of them)."""
     if not isinstance(family, SystemFamily):
-        raise ParameterError("family must be a SystemFamily (analytic.systems.read_system)")
+        raise ParameterError("family must be a SystemFamily (analytic.systems.read_family)")
     values = dict(values or {})
     family.values(**{x: family.defaults.get(x, 0.0), y: family.defaults.get(y, 0.0), **values})
     if x == y:

@@ -136,9 +136,9 @@ def read_family(path: Path, sets: list[str]) -> Any:
     """The system family of ``path`` with the ``NAME=VALUE`` texts ``sets`` as its values."""
     import dataclasses
 
-    from analytic.systems import read_system
+    from analytic.systems import read_family
 
-    family = read_system(path)
+    family = read_family(path)
     values: dict[str, float] = {}
     for text in sets:
         name, eq, value = text.partition("=")

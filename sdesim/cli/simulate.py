@@ -91,7 +91,7 @@ def _printed(a: argparse.Namespace, r: Any, ref: Any) -> Printed:
     if a.out:
         after["out"] = str(save_run(a.out, r, analytic=analytic))
     if a.plot:
-        after["plot"] = str(plot_run(r, a.plot, analytic_rate=ref.growth_rate))
+        after["plot"] = str(plot_run(a.plot, r, analytic_rate=ref.growth_rate))
     note = f"  analytic ({ref.method}): {ref.growth_rate:+.6g}"
     return Printed(r, after=after, notes=(note,))
 
@@ -123,5 +123,5 @@ def show(a: argparse.Namespace) -> Printed:
         f"T = {p['t_end']:g}, dt = {p['dt']:g}, seed {p['seed']}; sdesim {meta['version']}, "
         f"{meta['created']})"
     )
-    after = {"plot": str(plot_run(run, a.plot))} if a.plot else {}
+    after = {"plot": str(plot_run(a.plot, run))} if a.plot else {}
     return Printed(Record(saved, text), after=after)

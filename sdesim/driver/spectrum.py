@@ -219,7 +219,7 @@ def analytic_spectrum(
 
     eta, omega, b, Omega, gamma = point
     floquet = float(floquet_growth_rate(eta, omega, b, Omega).growth_rate) if gamma == 0.0 else None
-    return analytic_values(p, floquet, lambda q: moment_lyapunov_exponent(q, *point).growth_rate)
+    return analytic_values(p, floquet, lambda q: moment_lyapunov_exponent(*point, q).growth_rate)
 
 
 def moment_spectrum(

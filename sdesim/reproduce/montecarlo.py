@@ -235,7 +235,7 @@ def _moment_panel(
     ch = chart_for(charts, 1.0, g)
     w = MOMENT_OMEGAS
     b2 = np.interp(w, ch.curve.omega, np.where(ch.curve.found, ch.curve.b_crit, np.nan))
-    b4 = moment_boundary(4, ETA, w, 1.0, g, B_RANGE)
+    b4 = moment_boundary(ETA, w, 1.0, g, 4, B_RANGE)
     pts = [(ETA, float(x), float(b), 1.0, g) for x in w for b in LYAPUNOV_BS]
     est = lyapunov_batch(pts, paths=paths, t_end=t_end, progress=progress)
     shape = (len(w), len(LYAPUNOV_BS))

@@ -3,7 +3,7 @@
 The same driver as eq. (8)'s (:mod:`sdesim.driver`: chunks, devices, processes, the plain and
 cloning estimators, sequential runs to a precision or a verdict), with the split step of
 :mod:`sdesim.systems.scheme`.  A system is an :class:`analytic.LinearSystem` (one point of a
-family read from a system file: ``analytic.read_system(path).system(b=0.2)``).
+family read from a system file: ``analytic.read_family(path).system(b=0.2)``).
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def check_system(system: Any) -> LinearSystem:
     if not isinstance(system, LinearSystem):
         raise ParameterError(
             f"system is a {type(system).__name__}, not an analytic.LinearSystem "
-            "(build one with analytic.read_system(path).system() or LinearSystem(...))"
+            "(build one with analytic.read_family(path).system() or LinearSystem(...))"
         )
     return system
 

@@ -31,7 +31,7 @@ def _as_systems(systems: Any) -> list[LinearSystem]:
         if not isinstance(s, LinearSystem):
             raise ParameterError(
                 f"systems[{k}] is a {type(s).__name__}, not an analytic.LinearSystem "
-                "(build one with analytic.read_system(path).system() or LinearSystem(...))"
+                "(build one with analytic.read_family(path).system() or LinearSystem(...))"
             )
     n = items[0].n
     for k, s in enumerate(items):

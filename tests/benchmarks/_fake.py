@@ -130,7 +130,7 @@ def _targets() -> list[dict]:
             value=None,
             meets=None,
             status="skipped",
-            note="not there yet: ['analytic.read_system']",
+            note="not there yet: ['analytic.read_family']",
         ),
     ]
 

@@ -35,7 +35,7 @@ def test_write_md_has_every_section_and_refreshes_the_headline(tmp_path):
     ):
         assert f"## {title}" in text
     assert "Dropped: numba prange EM (float32): typed float64." in text
-    assert "| skipped | not there yet: ['analytic.read_system'] |" in text
+    assert "| skipped | not there yet: ['analytic.read_family'] |" in text
     assert r["headline"]["vs_numba"] == 4.0
 
 

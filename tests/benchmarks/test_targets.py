@@ -24,7 +24,7 @@ def test_absent_api_is_skipped_with_its_names(monkeypatch):
     assert row["status"] == "skipped" and row["value"] is None
     assert "analytic.mathieu" in row["note"] and "sdesim.simulate_system" in row["note"]
     system, why = T.four_state()
-    assert system is None and "analytic.read_system" in why
+    assert system is None and "analytic.read_family" in why
     assert T.four_state_hierarchy(None, why)["status"] == "skipped"
     assert T.four_state_speed(None, why, 64, 10)["status"] == "skipped"
 
@@ -34,7 +34,7 @@ def _api(simulate, rate=None, read=None):
         ("analytic", "mathieu"): lambda *p: SimpleNamespace(params=p),
         ("sdesim", "simulate_system"): simulate,
         ("analytic", "growth_rate"): rate,
-        ("analytic", "read_system"): read,
+        ("analytic", "read_family"): read,
     }
     return lambda module, name: table.get((module, name))
 

@@ -10,13 +10,13 @@ import pytest
 import analytic
 from analytic import ParameterError, growth_rate
 from analytic.chart import critical_curve, least_critical, system_chart
-from analytic.systems import read_system
+from analytic.systems import read_family
 
 ROOT = Path(__file__).parents[3]
 EXAMPLES = ROOT / "sdesim" / "examples" / "systems"
-MATHIEU = read_system(EXAMPLES / "mathieu.toml")
-HILL = read_system(EXAMPLES / "mathieu_hill.toml")
-COUPLED = read_system(EXAMPLES / "coupled_oscillators.toml")
+MATHIEU = read_family(EXAMPLES / "mathieu.toml")
+HILL = read_family(EXAMPLES / "mathieu_hill.toml")
+COUPLED = read_family(EXAMPLES / "coupled_oscillators.toml")
 ETA = 0.005  # the Mathieu-Hill file's damping (Omega = 1)
 
 
@@ -140,7 +140,7 @@ def test_no_principal_tongues_without_direct_terms():
 
 
 def test_footbridge_critical_crowd_is_the_lesser_of_the_two_modes_when_uncoupled():
-    fam = read_system(EXAMPLES / "footbridge_two_modes.toml")
+    fam = read_family(EXAMPLES / "footbridge_two_modes.toml")
     c = critical_curve(
         fam,
         "Omega",

@@ -8,7 +8,7 @@ import pytest
 
 import analytic
 from analytic import ParameterError, growth_rate
-from analytic.systems import make_family, mathieu, read_system
+from analytic.systems import make_family, mathieu, read_family
 
 ROOT = Path(__file__).parents[3]
 EXAMPLES = ROOT / "sdesim" / "examples" / "systems"
@@ -38,7 +38,7 @@ def _write(tmp_path, text, name="sys.toml"):
 
 
 def test_the_shipped_mathieu_file_is_mathieu_system_with_its_defaults():
-    fam = read_system(EXAMPLES / "mathieu.toml")
+    fam = read_family(EXAMPLES / "mathieu.toml")
     s, ref = fam.system(), mathieu()
     # exact by construction: the file's -w1**2 and -w1**2 * b are mathieu's -(w * w) and
     # -(w * w * b), the same correctly rounded operations (w1 = 0.5: w1**2 = 0.25 exactly)
@@ -51,13 +51,13 @@ def test_the_shipped_mathieu_file_is_mathieu_system_with_its_defaults():
 
 
 def test_the_issue_text_reads_to_the_shipped_file(tmp_path):
-    a = read_system(_write(tmp_path, MATHIEU)).system()
-    assert a == read_system(EXAMPLES / "mathieu.toml").system()
+    a = read_family(_write(tmp_path, MATHIEU)).system()
+    assert a == read_family(EXAMPLES / "mathieu.toml").system()
 
 
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.stem)
 def test_every_example_reads_and_documents_its_parameters(path):
-    fam = read_system(path)
+    fam = read_family(path)
     assert {"Omega", "gamma"} <= set(fam.parameter_names)
     text = path.read_text()
     for name in fam.parameter_names:  # each parameter's line carries a comment or a source
@@ -67,7 +67,7 @@ def test_every_example_reads_and_documents_its_parameters(path):
 
 
 def test_overrides_values_and_stack_agree_with_single_systems():
-    fam = read_system(EXAMPLES / "coupled_oscillators.toml")
+    fam = read_family(EXAMPLES / "coupled_oscillators.toml")
     s = fam.system(b=0.3, r=-1.0)
     assert s.harmonics[0].cos[2, 1] == -0.3 and s.harmonics[0].cos[3, 0] == 0.3
     assert s.parameters["b"] == 0.3 and s.as_dict()["parameters"]["r"] == -1.0
@@ -80,7 +80,7 @@ def test_overrides_values_and_stack_agree_with_single_systems():
 
 
 def test_unknown_override_names_the_name_and_the_allowed_ones():
-    fam = read_system(EXAMPLES / "mathieu.toml")
+    fam = read_family(EXAMPLES / "mathieu.toml")
     with pytest.raises(ParameterError) as err:
         fam.system(omega=1.0)
     assert str(err.value) == (
@@ -94,7 +94,7 @@ def test_unknown_override_names_the_name_and_the_allowed_ones():
 
 
 def test_the_footbridge_numbers_come_from_the_bridge_file():
-    fam = read_system(EXAMPLES / "footbridge_two_modes.toml")
+    fam = read_family(EXAMPLES / "footbridge_two_modes.toml")
     d = fam.defaults
     modes = {
         b.mode: b for b in analytic.read_modes(ROOT / "sdesim" / "examples" / "millennium.toml")
@@ -207,17 +207,17 @@ def test_the_footbridge_numbers_come_from_the_bridge_file():
 def test_every_file_error_names_the_file_and_the_key(tmp_path, old, new, match):
     assert old in MATHIEU
     with pytest.raises(ParameterError, match=match) as err:
-        read_system(_write(tmp_path, MATHIEU.replace(old, new, 1)))
+        read_family(_write(tmp_path, MATHIEU.replace(old, new, 1)))
     assert "\n" not in str(err.value)
 
 
 def test_bad_toml_and_missing_files_name_the_file(tmp_path):
     with pytest.raises(ParameterError, match=r"sys\.toml' is not valid TOML: .*line"):
-        read_system(_write(tmp_path, MATHIEU.replace("b = 0.1", "b = = 0.1")))
+        read_family(_write(tmp_path, MATHIEU.replace("b = 0.1", "b = = 0.1")))
     with pytest.raises(ParameterError, match=r"nothere\.toml' does not exist"):
-        read_system(tmp_path / "nothere.toml")
+        read_family(tmp_path / "nothere.toml")
     with pytest.raises(ParameterError, match=r"needs a \[system\] table with A0"):
-        read_system(_write(tmp_path, 'name = "x"\n[parameters]\nOmega = 1.0\ngamma = 0.1\n'))
+        read_family(_write(tmp_path, 'name = "x"\n[parameters]\nOmega = 1.0\ngamma = 0.1\n'))
 
 
 def test_make_family_in_python_and_its_reports():
@@ -242,9 +242,9 @@ def _one_harmonic(body):
 
 def test_cos_and_sin_are_each_optional(tmp_path):
     A = '[["0", "0"], ["-w1**2 * b", "0"]]'
-    both = read_system(_write(tmp_path, _one_harmonic(f"cos = {A}\nsin = {A}\n")))
-    cos = read_system(_write(tmp_path, _one_harmonic(f"cos = {A}\n")))
-    sin = read_system(_write(tmp_path, _one_harmonic(f"sin = {A}\n")))
+    both = read_family(_write(tmp_path, _one_harmonic(f"cos = {A}\nsin = {A}\n")))
+    cos = read_family(_write(tmp_path, _one_harmonic(f"cos = {A}\n")))
+    sin = read_family(_write(tmp_path, _one_harmonic(f"sin = {A}\n")))
     h = sin.system(b=0.2).harmonics[0]
     np.testing.assert_array_equal(h.cos, np.zeros((2, 2)))
     np.testing.assert_array_equal(h.sin, both.system(b=0.2).harmonics[0].sin)
@@ -260,7 +260,7 @@ def test_cos_and_sin_are_each_optional(tmp_path):
 
 def test_a_harmonic_with_neither_cos_nor_sin_is_refused(tmp_path):
     with pytest.raises(ParameterError) as err:
-        read_system(_write(tmp_path, _one_harmonic("")))
+        read_family(_write(tmp_path, _one_harmonic("")))
     msg = str(err.value)
     assert msg.startswith("sys.toml: system.harmonics[0] (k = 1) gives neither cos")
     assert "\n" not in msg
@@ -269,5 +269,5 @@ def test_a_harmonic_with_neither_cos_nor_sin_is_refused(tmp_path):
 
 
 def test_a_harmonic_of_the_highest_order_is_read(tmp_path):
-    fam = read_system(_write(tmp_path, MATHIEU.replace("k = 1", "k = 1000")))
+    fam = read_family(_write(tmp_path, MATHIEU.replace("k = 1", "k = 1000")))
     assert fam.system().harmonics[0].k == 1000

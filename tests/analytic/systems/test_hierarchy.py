@@ -60,7 +60,7 @@ def test_eq8_through_the_general_path_equals_eq21(point, quoted):
 )
 def test_pth_moment_of_eq8_equals_the_builtin_one(point, p):
     general = hierarchy_exponent(mathieu(*point), p)
-    builtin = analytic.moment_lyapunov_exponent(p, *point)
+    builtin = analytic.moment_lyapunov_exponent(*point, p)
     assert general.growth_rate == pytest.approx(builtin.growth_rate, abs=1e-10)
     assert general.converged and builtin.converged
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from analytic import ParameterError, growth_rate
-from analytic.systems import Harmonic, LinearSystem, mathieu, mathieu_form, read_system
+from analytic.systems import Harmonic, LinearSystem, mathieu, mathieu_form, read_family
 from analytic.systems.mathieu import solver_form
 
 EXAMPLES = Path(__file__).parents[3] / "sdesim" / "examples" / "systems"
@@ -23,7 +23,7 @@ def test_the_constructor_keeps_its_five_numbers_exactly():
 
 @pytest.mark.parametrize("gamma", [0.5, 0.0])
 def test_the_file_reaches_eq8s_solvers_and_numbers_bit_for_bit(gamma):
-    system = read_system(EXAMPLES / "mathieu.toml").system(gamma=gamma)
+    system = read_family(EXAMPLES / "mathieu.toml").system(gamma=gamma)
     form = mathieu_form(system)
     assert form is not None and form.coefficients == (*POINT[:4], gamma)
     r = growth_rate(system)
@@ -76,7 +76,7 @@ def test_moment_exponents_of_eq8s_form_are_eq8s_and_agree_with_the_general_hiera
 
     s = mathieu(*POINT)
     fast, general = moment_exponent(s, p), moment_exponent(s, p, form="general")
-    assert fast.growth_rate == moment_lyapunov_exponent(p, *POINT).growth_rate
+    assert fast.growth_rate == moment_lyapunov_exponent(*POINT, p).growth_rate
     # two hierarchies built independently (eq. 8's banded one, the general Kronecker one)
     assert general.growth_rate == pytest.approx(fast.growth_rate, abs=1e-10)
     assert fast.converged and general.converged

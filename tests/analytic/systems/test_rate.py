@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from analytic import ParameterError, growth_rate
-from analytic.systems import Harmonic, LinearSystem, mathieu, read_system
+from analytic.systems import Harmonic, LinearSystem, mathieu, read_family
 from tests.analytic.systems.test_hierarchy import REFERENCE, coupled
 
 EXAMPLES = Path(__file__).parents[3] / "sdesim" / "examples" / "systems"
@@ -57,7 +57,7 @@ def test_method_choice_and_errors():
 
 @pytest.mark.parametrize("name", NAMES)
 def test_hierarchy_equals_floquet_at_gamma_zero_for_every_example(name):
-    s = read_system(EXAMPLES / f"{name}.toml").system(gamma=0.0)
+    s = read_family(EXAMPLES / f"{name}.toml").system(gamma=0.0)
     fl, hi = growth_rate(s), growth_rate(s, method="hierarchy")
     assert fl.converged and hi.converged
     # Hill's method and the monodromy matrix: the same rate, RK4's error (~1e-11) apart
@@ -66,7 +66,7 @@ def test_hierarchy_equals_floquet_at_gamma_zero_for_every_example(name):
 
 @pytest.mark.parametrize("name", ["mathieu_hill", "coupled_oscillators"])
 def test_hierarchy_is_continuous_as_gamma_goes_to_zero(name):
-    family = read_system(EXAMPLES / f"{name}.toml")
+    family = read_family(EXAMPLES / f"{name}.toml")
     at0 = growth_rate(family.system(gamma=0.0)).growth_rate
     d = [abs(growth_rate(family.system(gamma=g)).growth_rate - at0) for g in (0.03, 0.01)]
     # the phase noise enters as gamma^2 (the m^2 gamma^2 / 2 damping of mode m): a third of
@@ -114,8 +114,8 @@ def _transformed(s: LinearSystem, T: np.ndarray) -> LinearSystem:
 @pytest.mark.parametrize(
     ("system", "k"),
     [
-        (read_system(EXAMPLES / "mathieu_hill.toml").system(), 2.5),
-        (read_system(EXAMPLES / "mathieu_hill.toml").system(), 0.3),
+        (read_family(EXAMPLES / "mathieu_hill.toml").system(), 2.5),
+        (read_family(EXAMPLES / "mathieu_hill.toml").system(), 0.3),
         (coupled(1.7, 0.0), 2.5),
     ],
 )
@@ -128,7 +128,7 @@ def test_time_rescaling_scales_the_rate(system, k):
 @pytest.mark.parametrize(
     "system",
     [
-        read_system(EXAMPLES / "mathieu_hill.toml").system(),
+        read_family(EXAMPLES / "mathieu_hill.toml").system(),
         coupled(0.5, 0.0, 0.2, -0.2),
         mathieu(0.005, 1.5, 0.8, 1.0, 0.0),  # with an edge mode for the hierarchy
     ],

@@ -62,7 +62,7 @@ def test_simulate_json_and_saved_run_reads_back(run_json, capsys, tmp_path):
     run = load_run(npz)
     assert run["meta"]["parameters"]["gamma"] == 0.5 and run["meta"]["version"]
     assert run["meta"]["result"]["growth_rate"] == d["growth_rate"]
-    assert plot_run(run, tmp_path / "again.png").stat().st_size > 1000
+    assert plot_run(tmp_path / "again.png", run).stat().st_size > 1000
     assert not list(tmp_path.glob(".*"))  # no temporary files left behind
 
 

@@ -4,7 +4,7 @@
 import pytest
 
 from analytic import growth_rate
-from analytic.systems import read_system
+from analytic.systems import read_family
 from sdesim.cli import main
 
 SYSTEM = "sdesim/examples/systems/coupled_oscillators.toml"
@@ -13,7 +13,7 @@ MATHIEU = "sdesim/examples/systems/mathieu.toml"
 
 def test_rate_of_a_system_is_the_analytic_halfs(run_json):
     d = run_json("rate", "--system", SYSTEM, "--set", "Omega=0.5", "--set", "r=-1", "--json")
-    want = growth_rate(read_system(SYSTEM).system(Omega=0.5, r=-1.0)).growth_rate
+    want = growth_rate(read_family(SYSTEM).system(Omega=0.5, r=-1.0)).growth_rate
     assert d["growth_rate"] == want and d["method"] == "hierarchy"
     assert d["system"]["dimension"] == 4 and d["system"]["parameters"]["r"] == -1.0
 

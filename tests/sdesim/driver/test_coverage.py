@@ -48,7 +48,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from analytic import critical_b, growth_rate, read_system
+from analytic import critical_b, growth_rate, read_family
 from sdesim import simulate_batch, simulate_systems
 from sdesim.budget import ErrorBudget
 from sdesim.driver.sequential import make_rules, precision_estimate, stop_reason
@@ -165,7 +165,7 @@ def test_the_intervals_at_the_drawn_edges_hold_the_analytic_rate():
 
 def test_the_intervals_of_an_example_system_hold_the_hierarchy():
     path = files("sdesim") / "examples" / "systems"
-    family = read_system(path / "coupled_oscillators.toml")
+    family = read_family(path / "coupled_oscillators.toml")
     points = read_points(path / "coupled_oscillators_points.csv", family)
     reps = -(-1000 // len(points))  # 205 a point: >= 1000 pooled
     systems = [s for s in points for _ in range(reps)]

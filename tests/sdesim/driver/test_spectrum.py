@@ -61,7 +61,7 @@ def test_monte_carlo_lambda_is_convex_with_a_rising_chord(heavy):
 def test_fourth_and_sixth_moment_hierarchies_within_the_interval(point):
     r = moment_spectrum(*point, p=(4.0, 6.0), paths=4096, progress=False)
     for k, p in enumerate(r.p):
-        h = moment_lyapunov_exponent(int(p), *point)
+        h = moment_lyapunov_exponent(*point, int(p))
         assert h.converged
         lo, hi = r.Lambda_mc_ci95[k]
         assert lo <= h.growth_rate <= hi, (p, h.growth_rate, (lo, hi), r.estimators[k])

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analytic import growth_rate, read_system
+from analytic import growth_rate, read_family
 from sdesim import simulate
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.driver.api import STEP_SHARE
@@ -40,7 +40,7 @@ def test_the_step_part_of_the_coupled_example_covers_its_default_steps_bias():
     -1.1e-4 against the hierarchy, where the window's sampling part at 4096 paths is 1.3e-5."""
     from importlib.resources import files
 
-    family = read_system(files("sdesim") / "examples" / "systems" / "coupled_oscillators.toml")
+    family = read_family(files("sdesim") / "examples" / "systems" / "coupled_oscillators.toml")
     system = family.system(Omega=1.7, r=1.0, gamma=0.1)
     bias = abs(system_scheme_growth_rate(system, H) - growth_rate(system).growth_rate)
     assert bias > 5e-5  # the contrary: a bias no sampling interval of this size holds

@@ -9,7 +9,7 @@ import pytest
 
 from analytic import growth_rate
 from analytic._validate import ParameterError
-from analytic.systems import mathieu, read_system
+from analytic.systems import mathieu, read_family
 from sdesim import simulate
 from sdesim.discrete import system_scheme_growth_rate
 from sdesim.systems import simulate_system, simulate_systems
@@ -58,7 +58,7 @@ def test_coupled_oscillators_hold_their_exact_discrete_rate(omega_big, r, gamma)
     # sum (Omega = w1 + w2, b12 b21 > 0) and difference (Omega = w2 - w1, b12 b21 < 0)
     # combination resonances, and a stable case: the interval holds the scheme's own exact
     # rate (1 - 0.05 chance to miss each), which lies within 2e-4 of the hierarchy's
-    fam = read_system("sdesim/examples/systems/coupled_oscillators.toml")
+    fam = read_family("sdesim/examples/systems/coupled_oscillators.toml")
     system = fam.system(Omega=omega_big, r=r, gamma=gamma)
     res = simulate_system(system, paths=2048, t_end=300.0, seed=1, **QUICK)
     exact = system_scheme_growth_rate(system, 0.05, modes=20)
@@ -67,7 +67,7 @@ def test_coupled_oscillators_hold_their_exact_discrete_rate(omega_big, r, gamma)
 
 
 def test_the_four_state_footbridge_holds_its_exact_rate():
-    fam = read_system("sdesim/examples/systems/footbridge_two_modes.toml")
+    fam = read_family("sdesim/examples/systems/footbridge_two_modes.toml")
     system = fam.system(N=60.0)
     res = simulate_system(system, paths=1024, t_end=150.0, dt=0.02, seed=2, **QUICK)
     exact = system_scheme_growth_rate(system, 0.02, modes=16)
@@ -75,7 +75,7 @@ def test_the_four_state_footbridge_holds_its_exact_rate():
 
 
 def test_chunks_do_not_change_a_systems_run():
-    system = read_system("sdesim/examples/systems/coupled_oscillators.toml").system()
+    system = read_family("sdesim/examples/systems/coupled_oscillators.toml").system()
     kw = dict(paths=1024, t_end=20.0, seed=5, **QUICK)
     a = simulate_system(system, chunk=256, **kw)
     b = simulate_system(system, chunk=1024, **kw)
@@ -96,7 +96,7 @@ def test_systems_with_their_own_seeds_are_their_single_runs():
 def test_gamma_zero_runs_without_noise_and_holds_floquet():
     from analytic.systems import floquet
 
-    system = read_system("sdesim/examples/systems/coupled_oscillators.toml").system(gamma=0.0)
+    system = read_family("sdesim/examples/systems/coupled_oscillators.toml").system(gamma=0.0)
     res = simulate_system(system, paths=64, t_end=200.0, **QUICK)
     assert res.variant == "strang-det" and res.noise == "none"
     ref = float(floquet(system).growth_rate)

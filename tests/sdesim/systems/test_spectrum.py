@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from analytic import moment_exponent
-from analytic.systems import mathieu, read_system
+from analytic.systems import mathieu, read_family
 from sdesim import moment_spectrum
 from sdesim.systems import system_spectrum
 from tests.conditioning import path_rounding, slope_rounding
@@ -30,7 +30,7 @@ def test_four_state_fourth_moment_holds_its_hierarchy():
     # the coupled oscillators at a stable, light-tailed point: Lambda(4) by Monte Carlo holds
     # the fourth-moment hierarchy's value within its interval plus the step's O(dt^2) bias
     # (about 1e-4 here, far below the interval's half-width)
-    system = read_system("sdesim/examples/systems/coupled_oscillators.toml").system(
+    system = read_family("sdesim/examples/systems/coupled_oscillators.toml").system(
         Omega=1.2, gamma=0.3
     )
     r = system_spectrum(system, p=(4.0,), paths=2048, t_end=300.0, seed=3, progress=False)

@@ -3,7 +3,7 @@ eq. (8) and for a linear system."""
 
 import dataclasses
 
-from analytic.systems import read_system
+from analytic.systems import read_family
 from sdesim.validate import subjects as S
 from sdesim.validate import validate
 
@@ -43,7 +43,7 @@ def test_a_systems_coarse_step_is_carried_by_the_interval():
     # the coupled oscillators at the sum resonance, dt = 0.25: the split step's own exact
     # rate lies 2.7e-3 below the hierarchy's (its O(dt^2) bias at a coarse step; 1.1e-4 at
     # dt = 0.05), several sampling half-widths; the step part holds it
-    fam = read_system("sdesim/examples/systems/coupled_oscillators.toml")
+    fam = read_family("sdesim/examples/systems/coupled_oscillators.toml")
     (c,) = validate([fam.system(gamma=0.3)], dt=0.25, **QUICK)
     assert c.system is not None and c.params["w1"] == 0.6
     budget = c.result.estimate.budget
@@ -59,7 +59,7 @@ def test_a_wrong_system_rate_is_blamed_on_the_analytic_side(monkeypatch):
         return dataclasses.replace(a, growth_rate=a.growth_rate + 5e-3)
 
     monkeypatch.setattr(S, "growth_rate", shifted)
-    fam = read_system("sdesim/examples/systems/coupled_oscillators.toml")
+    fam = read_family("sdesim/examples/systems/coupled_oscillators.toml")
     (c,) = validate([fam.system(Omega=1.2, gamma=0.3)], **QUICK)
     assert c.verdict == "disagree" and c.suspect == "analytic", c.diagnosis
     assert "truncation" in " ".join(c.checks["analytic"]["failed"])

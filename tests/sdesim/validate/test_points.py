@@ -3,7 +3,7 @@
 import pytest
 
 from analytic._validate import ParameterError
-from analytic.systems import read_system
+from analytic.systems import read_family
 from sdesim.validate import read_points
 
 FAMILY = "sdesim/examples/systems/coupled_oscillators.toml"
@@ -16,7 +16,7 @@ def test_eq8_columns_in_any_order(tmp_path):
 
 
 def test_a_family_takes_columns_named_by_its_parameters(tmp_path):
-    fam = read_system(FAMILY)
+    fam = read_family(FAMILY)
     f = tmp_path / "p.csv"
     f.write_text("Omega,r\n1.7,1\n0.5,-1\n")
     a, b = read_points(f, fam)
@@ -36,4 +36,4 @@ def test_bad_files_name_the_column(tmp_path, text, match):
     f = tmp_path / "p.csv"
     f.write_text(text)
     with pytest.raises(ParameterError, match=match):
-        read_points(f, read_system(FAMILY))
+        read_points(f, read_family(FAMILY))
