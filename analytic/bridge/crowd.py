@@ -182,7 +182,7 @@ class CrowdMode:
 
 
 def effective_eta(
-    eta: float, pedestrians: float, k: float, participation: float, modal_mass: float
+    eta: float, pedestrians: float, k: float, participation: float, modal_mass_kg: float
 ) -> float:
     """Eq. (1): eta - k p N / M [1/s], the mode's damping rate with N = ``pedestrians`` walkers.
 
@@ -194,7 +194,7 @@ def effective_eta(
     -0.05
     """
     check_positive("pedestrians", pedestrians, allow_zero=True)
-    return float(eta - k * participation * pedestrians / modal_mass)
+    return float(eta - k * participation * pedestrians / modal_mass_kg)
 
 
 def arup_critical_pedestrians(

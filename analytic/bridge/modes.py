@@ -40,7 +40,7 @@ class _Mode:
     span: float
     frequency_hz: float | None
     damping: tuple[str, float]
-    modal_mass: float | None
+    modal_mass_kg: float | None
     participation: float
     force_share: float
     own_table: bool = False  # a [[modes]] entry, whose modal mass implies the mass per metre
@@ -130,10 +130,10 @@ def _section(
 ) -> tuple[SectionModel, float, list[str]]:
     """The section model calibrated to the mode, its damping ratio, what was derived."""
     derived: list[str] = []
-    if deck.has("mass_kg_per_m") or not mode.own_table or mode.modal_mass is None:
+    if deck.has("mass_kg_per_m") or not mode.own_table or mode.modal_mass_kg is None:
         M = _positive(deck, "mass_kg_per_m", deck.need("mass_kg_per_m"))
     else:  # the mass per metre the modal mass implies: M_modal = p M L
-        M = mode.modal_mass / (mode.participation * mode.span)
+        M = mode.modal_mass_kg / (mode.participation * mode.span)
     I_ = _positive(
         deck,
         "rotary_inertia_kg_m2_per_m",
@@ -192,7 +192,7 @@ def mode_bridge(data: dict[str, Any], index: int | None, name: str = "bridge") -
         analysis.get("gammas", list(DEFAULT_GAMMAS), "the paper's range of phase noise"),
         allow_zero=True,
     )
-    modal = mode.modal_mass
+    modal = mode.modal_mass_kg
     if modal is None:
         modal = model.M * mode.span
         log.default("deck.modal_mass_kg", f"M L = {modal:g} kg", "a uniform mode shape")

@@ -221,26 +221,11 @@ def hierarchy_exponent(
     adaptive: bool = True,
     max_truncation: int = 120,
 ) -> HierarchyResult:
-    r"""The p-th moment Lyapunov exponent :math:`\Lambda(p)` of a system, even p, from the p-th
-    moment hierarchy, with eq. (21)'s checks (a real top eigenvalue, no edge mode, converged in
-    the truncation).  p = 2 is the mean-square growth rate of :math:`E[Q]`.
-
-    Parameters
-    ----------
-    system : LinearSystem
-    p : int
-        Even moment degree, 2..``MAX_MOMENT``.
-    truncation : int
-        Starting truncation N in the Fourier order of psi.
-    adaptive : bool
-        Double N until converged (up to ``max_truncation``).
-    max_truncation : int
-        Capped so that the check's matrix stays within ``MAX_HIERARCHY_SIZE``.
-
-    Returns
-    -------
-    HierarchyResult
-        ``growth_rate`` :math:`\Lambda(p)` [1/s].
+    r"""The general p-th moment hierarchy's :math:`\Lambda(p)` of any system, even p, with eq.
+    (21)'s checks (a real top eigenvalue, no edge mode, converged in the truncation); the
+    parameters and result are :func:`analytic.moment_exponent`'s, which calls this for systems
+    without eq. (8)'s form.  ``max_truncation`` is capped so that the check's matrix stays
+    within ``MAX_HIERARCHY_SIZE``.
 
     Examples
     --------
