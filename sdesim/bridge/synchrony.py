@@ -7,9 +7,11 @@ One lateral mode driven by N walkers whose step phases lock to the deck's motion
     dTheta_i = [Omega_i + C A sin(Psi - Theta_i + alpha)] dt + gamma dW_i,              (1)
 
 with X = A sin(Psi), X' = A Omega_0 cos(Psi), Omega_0 = sqrt(K / M), the walkers' own
-frequencies Omega_i drawn from a normal law (mean ``mean``, standard deviation ``sigma``,
-rad/s), and, as an option, a Wiener phase noise per walker (the paper's gamma W(t), one per
-walker).  The incoherent crowd loses stability at the closed-form crowd
+frequencies Omega_i drawn from a normal law (mean ``mean_rad_s``, standard deviation
+``sigma_rad_s``), and, as an option, a Wiener phase noise per walker (the paper's gamma W(t), one
+per walker).  G, C, alpha, the walkers' law and gamma are the synchrony law
+(:class:`analytic.bridge.runs.SynchronyLaw`, a bridge file's ``[synchrony]`` table); M, B and K
+the mode.  The incoherent crowd loses stability at the closed-form crowd
 (:func:`critical_pedestrians_theory`; derived in docs/bridge.md by linearising the walkers'
 density about the incoherent state)
 
@@ -23,9 +25,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from analytic._validate import ParameterError, check_positive, check_real
 from analytic.bridge import Bridge, SynchronyInputs
+from analytic.bridge.runs import SynchronyLaw
 
 __all__ = [
     "SynchronyModel",
@@ -34,75 +38,60 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class SynchronyModel:
-    """Eq. (1)'s parameters, SI units.
+class SynchronyModel(SynchronyLaw):
+    """Eq. (1)'s parameters, SI units: the synchrony law on one lateral mode.
+
+    The law's fields are :class:`~analytic.bridge.runs.SynchronyLaw`'s (``G_n``, ``C_per_m_s``,
+    ``alpha_rad``, ``sigma_rad_s``, ``mean_rad_s``, ``gamma``; ``mean_rad_s`` None: the walkers
+    centred on the mode's Omega_0, the case of eq. 2); the mode's are added after them.
 
     Attributes
     ----------
-    M, B, K : float
-        Modal mass [kg], damping [kg/s], stiffness [kg/s^2] of the lateral mode.
-    G : float
-        Lateral force amplitude per walker [N].
-    C : float
-        Sensitivity of a walker's phase to the deck's amplitude [1/(m s)].
-    alpha : float
-        Phase lag [rad] (pi/2 in Strogatz et al. 2005).
-    mean, sigma : float
-        The walkers' own step frequencies: normal, mean and standard deviation [rad/s].
-    gamma : float
-        Phase noise per walker [1/sqrt(s)] (0: the published model).
+    modal_mass_kg, damping_n_s_m, stiffness_n_m : float
+        M [kg], B [N s/m] and K [N/m] of the lateral mode.
     """
 
-    M: float
-    B: float
-    K: float
-    G: float
-    C: float
-    alpha: float = math.pi / 2
-    mean: float | None = None
-    sigma: float = 0.63
-    gamma: float = 0.0
+    modal_mass_kg: float
+    damping_n_s_m: float
+    stiffness_n_m: float
 
     def __post_init__(self) -> None:
-        for name in ("M", "B", "K", "G", "C"):
+        for name in ("modal_mass_kg", "damping_n_s_m", "stiffness_n_m", "G_n", "C_per_m_s"):
             check_positive(f"synchrony.{name}", getattr(self, name))
-        check_real("synchrony.alpha", self.alpha, lo=-math.pi, hi=math.pi)
-        check_positive("synchrony.sigma", self.sigma)
+        check_real("synchrony.alpha_rad", self.alpha_rad, lo=-math.pi, hi=math.pi)
+        check_positive("synchrony.sigma_rad_s", self.sigma_rad_s)
         check_positive("synchrony.gamma", self.gamma, allow_zero=True)
-        if self.mean is not None:
-            check_positive("synchrony.mean", self.mean)
+        if self.mean_rad_s is not None:
+            check_positive("synchrony.mean_rad_s", self.mean_rad_s)
 
     @classmethod
     def for_mode(cls, inputs: SynchronyInputs, bridge: Bridge) -> SynchronyModel:
         """The model of a bridge file's ``[synchrony]`` table on its mode: M the modal mass,
-        K = M omega^2 and B = 2 zeta omega M from the mode, the walkers from the table."""
+        K = M omega^2 and B = 2 zeta omega M from the mode, the law from the table."""
         w, M = bridge.model.omega, bridge.modal_mass_kg
+        law: dict[str, Any] = inputs.law_as_dict()  # the table's SynchronyLaw, field by field
         return cls(
-            M=M,
-            B=2 * bridge.damping_ratio * w * M,
-            K=M * w * w,
-            G=inputs.G_n,
-            C=inputs.C_per_m_s,
-            alpha=inputs.alpha_rad,
-            mean=inputs.mean_rad_s,
-            sigma=inputs.sigma_rad_s,
-            gamma=inputs.gamma,
+            **law,
+            modal_mass_kg=M,
+            damping_n_s_m=2 * bridge.damping_ratio * w * M,
+            stiffness_n_m=M * w * w,
         )
 
     @property
-    def Omega0(self) -> float:
-        """The mode's circular frequency sqrt(K / M) [rad/s]."""
-        return math.sqrt(self.K / self.M)
+    def omega_rad_s(self) -> float:
+        """The mode's circular frequency Omega_0 = sqrt(K / M) [rad/s]."""
+        return math.sqrt(self.stiffness_n_m / self.modal_mass_kg)
 
     @property
-    def mean_frequency(self) -> float:
-        """The walkers' mean frequency [rad/s] (default: the mode's, the case of eq. 2)."""
-        return self.Omega0 if self.mean is None else float(self.mean)
+    def centre_rad_s(self) -> float:
+        """The walkers' mean frequency [rad/s]: ``mean_rad_s``, or the mode's Omega_0 where
+        that is None (the case of eq. 2)."""
+        return self.omega_rad_s if self.mean_rad_s is None else float(self.mean_rad_s)
 
-    def density_at_Omega0(self) -> float:
-        """P(Omega_0) of the walkers' normal law [s]."""
-        z = (self.Omega0 - self.mean_frequency) / self.sigma
-        return math.exp(-0.5 * z * z) / (self.sigma * math.sqrt(2 * math.pi))
+    def density_at_omega_s(self) -> float:
+        """P(Omega_0), the walkers' normal law's density at the mode's frequency [s]."""
+        z = (self.omega_rad_s - self.centre_rad_s) / self.sigma_rad_s
+        return math.exp(-0.5 * z * z) / (self.sigma_rad_s * math.sqrt(2 * math.pi))
 
 
 def critical_pedestrians_theory(m: SynchronyModel) -> float:
@@ -110,18 +99,26 @@ def critical_pedestrians_theory(m: SynchronyModel) -> float:
 
     The incoherent crowd's linear stability (docs/bridge.md); for alpha = pi/2 it is the
     threshold of Strogatz et al. (2005).  Valid when the walkers' law is symmetric about
-    Omega_0 (``mean`` None or Omega_0).
+    Omega_0 (``mean_rad_s`` None or Omega_0).
 
     Examples
     --------
-    >>> m = SynchronyModel(M=1.0, B=1.0, K=1.0, G=1.0, C=1.0, sigma=1 / math.sqrt(2 * math.pi))
+    >>> m = SynchronyModel(
+    ...     G_n=1.0, C_per_m_s=1.0, alpha_rad=math.pi / 2, sigma_rad_s=1 / math.sqrt(2 * math.pi),
+    ...     mean_rad_s=None, gamma=0.0, modal_mass_kg=1.0, damping_n_s_m=1.0, stiffness_n_m=1.0,
+    ... )
     >>> round(critical_pedestrians_theory(m), 12) == round(2 / math.pi, 12)
     True
     """
-    if abs(m.mean_frequency - m.Omega0) > 1e-9 * m.Omega0:
+    if abs(m.centre_rad_s - m.omega_rad_s) > 1e-9 * m.omega_rad_s:
         raise ParameterError(
-            "synchrony.mean must equal the mode's sqrt(K/M) for the closed form (eq. 2)"
+            "synchrony.mean_rad_s must equal the mode's sqrt(K/M) for the closed form (eq. 2)"
         )
-    if abs(m.alpha - math.pi / 2) > 1e-9:
-        raise ParameterError("synchrony.alpha must be pi/2 for the closed form (eq. 2)")
-    return 2.0 * m.B * m.Omega0 / (math.pi * m.G * m.C * m.density_at_Omega0())
+    if abs(m.alpha_rad - math.pi / 2) > 1e-9:
+        raise ParameterError("synchrony.alpha_rad must be pi/2 for the closed form (eq. 2)")
+    return (
+        2.0
+        * m.damping_n_s_m
+        * m.omega_rad_s
+        / (math.pi * m.G_n * m.C_per_m_s * m.density_at_omega_s())
+    )

@@ -32,16 +32,16 @@ Array = Any  # a jax array (jax ships no precise types for them)
 
 def _amplitude(m: SynchronyModel, x: Array, v: Array) -> Array:
     """A of X = A sin(Psi), X' = A Omega_0 cos(Psi)."""
-    return jnp.sqrt(x * x + (v / m.Omega0) ** 2)
+    return jnp.sqrt(x * x + (v / m.omega_rad_s) ** 2)
 
 
 def _rhs(m: SynchronyModel, x: Array, v: Array, th: Array, om: Array) -> tuple[Array, Array, Array]:
     """Drift of eq. (1) for one path: (X', V', Theta')."""
     amp = _amplitude(m, x, v)
-    psi = jnp.arctan2(x, v / m.Omega0)
-    force = m.G * jnp.sum(jnp.sin(th))
-    dv = (force - m.B * v - m.K * x) / m.M
-    dth = om + m.C * amp * jnp.sin(psi - th + m.alpha)
+    psi = jnp.arctan2(x, v / m.omega_rad_s)
+    force = m.G_n * jnp.sum(jnp.sin(th))
+    dv = (force - m.damping_n_s_m * v - m.stiffness_n_m * x) / m.modal_mass_kg
+    dth = om + m.C_per_m_s * amp * jnp.sin(psi - th + m.alpha_rad)
     return v, dv, dth
 
 
@@ -91,7 +91,7 @@ def _path(
     def one(seed: Array, index: Array) -> tuple[Array, Array]:
         key = path_key(seed, index)
         k_om, k_th, k_w = jax.random.split(jax.random.fold_in(key, 7), 3)
-        om = m.mean_frequency + m.sigma * jax.random.normal(k_om, (n,), dtype)
+        om = m.centre_rad_s + m.sigma_rad_s * jax.random.normal(k_om, (n,), dtype)
         th = jax.random.uniform(k_th, (n,), dtype, maxval=2 * math.pi)
         x = jnp.zeros((), dtype)
         v = jnp.zeros((), dtype)
@@ -137,10 +137,10 @@ def _save_grid(
     m: SynchronyModel, n: int, paths: int, t_end_s: float, dt_s: float, save_every_s: float
 ) -> tuple[int, int]:
     """(steps per save, steps) of a run, its step and size checked first."""
-    if dt_s * m.Omega0 > 0.5:
+    if dt_s * m.omega_rad_s > 0.5:
         raise ParameterError(
             f"dt_s = {dt_s:g} is outside the allowed range: must be below 0.5 / Omega_0 = "
-            f"{0.5 / m.Omega0:.3g} s to resolve the mode"
+            f"{0.5 / m.omega_rad_s:.3g} s to resolve the mode"
         )
     every = max(1, round(save_every_s / dt_s))
     steps = every * max(1, round(t_end_s / (every * dt_s)))

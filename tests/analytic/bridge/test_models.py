@@ -32,8 +32,13 @@ def _north():
 
 def test_eq_s1_is_the_synchrony_models_own_closed_form():
     bf, b, s = _north()
-    theirs = critical_pedestrians_theory(SynchronyModel.for_mode(s, b))  # sdesim's eq. (2)
+    model = SynchronyModel.for_mode(s, b)  # the table's SynchronyLaw on the mode
+    theirs = critical_pedestrians_theory(model)  # sdesim's eq. (2)
     assert synchrony_critical_pedestrians(b.crowd_mode(), s) == pytest.approx(theirs, rel=1e-12)
+    # the model is the law itself: eq. (S1) takes it as it takes the table
+    assert synchrony_critical_pedestrians(b.crowd_mode(), model) == (
+        synchrony_critical_pedestrians(b.crowd_mode(), s)
+    )
     # a lag with sin(alpha) <= 0 pulls the walkers out of phase: no critical crowd
     assert synchrony_critical_pedestrians(b.crowd_mode(), replace(s, alpha_rad=-0.5)) == math.inf
 

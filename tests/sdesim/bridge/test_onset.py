@@ -12,7 +12,17 @@ from sdesim.bridge.onset import crossings, crowd_sweep, onset_interval
 from sdesim.bridge.synchrony import SynchronyModel
 
 # Strogatz et al.'s north span with four times their force per walker (N_c ~ 37)
-FAST = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=120.0, C=16.0, sigma=0.63)
+FAST = SynchronyModel(
+    G_n=120.0,
+    C_per_m_s=16.0,
+    alpha_rad=math.pi / 2,
+    sigma_rad_s=0.63,
+    mean_rad_s=None,
+    gamma=0.0,
+    modal_mass_kg=1.13e5,
+    damping_n_s_m=1.10e4,
+    stiffness_n_m=4.73e6,
+)
 
 
 def test_crossings_interpolate_and_mark_the_ends():

@@ -1,17 +1,32 @@
 """The synchrony model of Strogatz et al. (2005): its parameters and the closed form."""
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
 import sdesim
 from analytic import ParameterError, read_bridge_file
+from analytic.bridge.runs import SynchronyLaw
 from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
+
+# Strogatz et al.'s north span: its mode's M, B, K and their walkers
+NORTH = SynchronyModel(
+    G_n=30.0,
+    C_per_m_s=16.0,
+    alpha_rad=math.pi / 2,
+    sigma_rad_s=0.63,
+    mean_rad_s=None,
+    gamma=0.0,
+    modal_mass_kg=1.13e5,
+    damping_n_s_m=1.10e4,
+    stiffness_n_m=4.73e6,
+)
 
 
 def test_closed_form_of_the_published_parameters():
-    m = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=30.0, C=16.0, sigma=0.63)
+    m = NORTH
     p = 1 / (0.63 * math.sqrt(2 * math.pi))
     # a dozen correctly rounded scalar operations a side: within ~1e-15 relative (0 seen)
     assert critical_pedestrians_theory(m) == pytest.approx(
@@ -21,13 +36,13 @@ def test_closed_form_of_the_published_parameters():
 
 
 def test_the_closed_form_needs_its_assumptions():
-    base = dict(M=1.0, B=1.0, K=1.0, G=1.0, C=1.0)
-    with pytest.raises(ParameterError, match="synchrony.mean"):
-        critical_pedestrians_theory(SynchronyModel(**base, mean=1.5))
-    with pytest.raises(ParameterError, match="synchrony.alpha"):
-        critical_pedestrians_theory(SynchronyModel(**base, alpha=1.0))
-    with pytest.raises(ParameterError, match="synchrony.G"):
-        SynchronyModel(**{**base, "G": -1.0})
+    with pytest.raises(ParameterError, match="synchrony.mean_rad_s"):
+        critical_pedestrians_theory(replace(NORTH, mean_rad_s=1.5))
+    with pytest.raises(ParameterError, match="synchrony.alpha_rad"):
+        critical_pedestrians_theory(replace(NORTH, alpha_rad=1.0))
+    for name in ("G_n", "C_per_m_s", "modal_mass_kg", "damping_n_s_m", "stiffness_n_m"):
+        with pytest.raises(ParameterError, match=f"synchrony.{name}"):
+            replace(NORTH, **{name: -1.0})
 
 
 def test_the_model_of_a_bridge_file_takes_the_modes_mass_frequency_and_damping():
@@ -35,5 +50,9 @@ def test_the_model_of_a_bridge_file_takes_the_modes_mass_frequency_and_damping()
     b = f.mode(f.synchrony.mode)
     m = SynchronyModel.for_mode(f.synchrony, b)
     # the published M, B, K (the file's frequency and damping ratio are sqrt(K/M), B/2sqrt(KM))
-    assert (m.M, m.B, m.K) == pytest.approx((1.13e5, 1.10e4, 4.73e6), rel=1e-9)
-    assert (m.G, m.C, m.sigma, m.gamma) == (30.0, 16.0, 0.63, 0.0)
+    mode = (m.modal_mass_kg, m.damping_n_s_m, m.stiffness_n_m)
+    assert mode == pytest.approx((1.13e5, 1.10e4, 4.73e6), rel=1e-9)
+    # the law is the table's, field for field: the model is a SynchronyLaw on the mode
+    assert isinstance(m, SynchronyLaw)
+    assert m.law_as_dict() == f.synchrony.law_as_dict()
+    assert (m.G_n, m.C_per_m_s, m.sigma_rad_s, m.gamma) == (30.0, 16.0, 0.63, 0.0)

@@ -2,6 +2,7 @@
 on the chunk or the devices."""
 
 import math
+from dataclasses import asdict, replace
 
 import numpy as np
 import pytest
@@ -12,11 +13,21 @@ from sdesim.bridge.synchrony_paths import simulate_crowd
 
 # Strogatz et al.'s north span with four times their force per walker: the same dynamics at a
 # quarter of the crowd (N_c ~ 37), so that a run costs seconds
-FAST = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=120.0, C=16.0, sigma=0.63)
+FAST = SynchronyModel(
+    G_n=120.0,
+    C_per_m_s=16.0,
+    alpha_rad=math.pi / 2,
+    sigma_rad_s=0.63,
+    mean_rad_s=None,
+    gamma=0.0,
+    modal_mass_kg=1.13e5,
+    damping_n_s_m=1.10e4,
+    stiffness_n_m=4.73e6,
+)
 
 
 def test_an_uncoupled_crowd_stays_at_the_incoherent_order():
-    m = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=30.0, C=1e-9, sigma=0.63)
+    m = replace(FAST, G_n=30.0, C_per_m_s=1e-9)
     r = simulate_crowd(m, 50, paths=64, t_end_s=60.0)
     late = r.order[:, -10:].mean(axis=1)
     # |mean of 50 uniform phasors|: mean sqrt(pi / (4 N)) (Rayleigh), sd ~ 0.52 / sqrt(N)
@@ -34,7 +45,7 @@ def test_paths_do_not_depend_on_the_chunk():
 
 
 def test_phase_noise_delays_the_onset():
-    noisy = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=120.0, C=16.0, sigma=0.63, gamma=0.8)
+    noisy = replace(FAST, gamma=0.8)
     calm = simulate_crowd(FAST, 45, paths=8, t_end_s=200.0)
     hot = simulate_crowd(noisy, 45, paths=8, t_end_s=200.0)
     assert hot.order[:, -20:].mean() < calm.order[:, -20:].mean()
@@ -57,7 +68,7 @@ def test_two_host_devices_give_the_same_paths(tmp_path):
         "jax.config.update('jax_num_cpu_devices', 2)\n"
         "from sdesim.bridge.synchrony import SynchronyModel\n"
         "from sdesim.bridge.synchrony_paths import simulate_crowd\n"
-        "m = SynchronyModel(M=1.13e5, B=1.10e4, K=4.73e6, G=120.0, C=16.0, sigma=0.63)\n"
+        f"m = SynchronyModel(**{asdict(FAST)!r})\n"  # FAST, field by field
         "assert len(jax.devices()) == 2\n"
         "r = simulate_crowd(m, 30, paths=6, t_end_s=20.0, chunk=4)\n"
         "np.savez(sys.argv[1], a=r.amplitude, o=r.order)\n"
