@@ -50,6 +50,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from sdesim import noise as noise_mod  # noqa: E402
 from sdesim import schemes  # noqa: E402
 from sdesim.driver import mesh, programs  # noqa: E402
+from sdesim.driver.config import TimeGrid  # noqa: E402
 from sdesim.model import Params  # noqa: E402
 
 POINT = (0.005, 0.5, 0.1, 1.0, 0.5)  # (eta, omega, b, Omega, gamma), as benchmarks/run.py
@@ -239,9 +240,7 @@ def compile_variant(v: Variant, t_end: float, devices: tuple[Any, ...], paths: i
     spec = programs.ProgramSpec(
         scheme=v.scheme,
         noise=v.noise,
-        dt=DT,
-        steps_per_save=v.steps_per_save,
-        n_save=round(t_end / (DT * v.steps_per_save)),
+        grid=TimeGrid(DT, v.steps_per_save, round(t_end / (DT * v.steps_per_save))),
         chunk=v.chunk // ndev,
         group=128,
         points=1,

@@ -25,7 +25,7 @@ def run_settings(r: Any) -> dict[str, Any]:
         "save_every": r.save_every,
         "scheme_variant": r.variant,
         "noise": r.noise,
-        "devices": len(r.config.devices),
+        "devices": len(r.config.sampling.devices),
     }
 
 

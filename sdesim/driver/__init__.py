@@ -3,7 +3,8 @@
 One idea a module:
 
 - :mod:`~sdesim.driver.points`: :class:`Points`, the parameter points and their seeds;
-- :mod:`~sdesim.driver.config`: :class:`EnsembleConfig`, the validated, frozen settings;
+- :mod:`~sdesim.driver.config`: :class:`EnsembleConfig`, the validated, frozen settings (a
+  :class:`TimeGrid`, a :class:`Sampling` and a :class:`Method`);
 - :mod:`~sdesim.driver.programs`: the jit-compiled chunk programs and their reductions;
 - :mod:`~sdesim.driver.mesh`: the split of a chunk over devices and processes;
 - :mod:`~sdesim.driver.loops`: the one chunk loop and the host-side accumulators;
@@ -23,7 +24,15 @@ estimators in :mod:`sdesim.estimators` and the equation itself in :mod:`sdesim.m
 """
 
 from sdesim.driver.api import forced_response, simulate, simulate_batch
-from sdesim.driver.config import MAX_PATH_STEPS, MAX_PHASE_STEP, EnsembleConfig, make_config
+from sdesim.driver.config import (
+    MAX_PATH_STEPS,
+    MAX_PHASE_STEP,
+    EnsembleConfig,
+    Method,
+    Sampling,
+    TimeGrid,
+    make_config,
+)
 from sdesim.driver.mesh import clear_cache
 from sdesim.driver.points import PARAM_NAMES, Points, eq8_points
 from sdesim.driver.results import ForcedResponse, SimulationOverflowError, SimulationResult
@@ -34,12 +43,15 @@ __all__ = [
     "ForcedResponse",
     "MAX_PATH_STEPS",
     "MAX_PHASE_STEP",
+    "Method",
     "PARAM_NAMES",
     "Points",
     "eq8_points",
     "SimulationOverflowError",
+    "Sampling",
     "SimulationResult",
     "StoppingRule",
+    "TimeGrid",
     "clear_cache",
     "decision_interval",
     "forced_response",

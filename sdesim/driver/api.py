@@ -1,5 +1,10 @@
 """The public Monte Carlo functions: keywords in, one :class:`EnsembleConfig`, results out.
 
+Each public function turns its keywords into the run's records once
+(:func:`~sdesim.driver.config.make_config`: the grid, the sampling and the method;
+:func:`~sdesim.driver.sequential.make_rules`: the stopping rules) and hands them whole to
+:func:`run_points`; no layer below sees a keyword.
+
 Precision: jax computes in float32 unless ``jax_enable_x64`` is set. The driver never flips it
 globally; each call is traced and executed inside ``with jax.enable_x64(dtype == "float64"):``
 (a context manager that restores the caller's setting on exit), and its results leave the
@@ -10,7 +15,9 @@ The walk of a point from the keywords to the step: ``simulate(eta, ..., gamma)``
 a point, and the points' seeds); the chunk programs receive the same ``Params`` as device
 arrays, and each scheme's ``prepare`` turns them into its step's coefficients (for the default
 scheme: the damped flow over ``dt``, the kick ``(dt/2) b omega^2`` and the rotor's turns
-``exp(i (Omega dt +- gamma a sqrt(dt)))``); a result reads its point back by name.
+``exp(i (Omega dt +- gamma a sqrt(dt)))``); a result reads its point back by name.  The step
+``dt`` travels in the run's :class:`~sdesim.driver.config.TimeGrid`, which the chunk
+program's :class:`~sdesim.driver.programs.ProgramSpec` holds as it is.
 """
 
 from __future__ import annotations
@@ -35,10 +42,7 @@ from sdesim.driver.steps import StepPart, step_parts
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme, resolve
 
-__all__ = [
-    "simulate", "simulate_batch", "forced_response", "run_points", "run_ensemble", "ENSEMBLE",
-    "forwarded",
-]  # fmt: skip
+__all__ = ["simulate", "simulate_batch", "forced_response", "run_points"]
 
 
 #: How many times a point whose window's transient holds its target or its verdict (stopped
@@ -50,7 +54,6 @@ T_DOUBLINGS = 3
 def run_points(
     points: Points,
     cfg: EnsembleConfig,
-    scheme: str | Scheme,
     rules: tuple[StoppingRule, ...],
     *,
     progress: bool,
@@ -58,15 +61,22 @@ def run_points(
 ) -> tuple[SimulationResult, ...]:
     """Every point's result (:func:`_run_once`), and the points whose window's transient
     stopped them run again over twice the time, up to :data:`T_DOUBLINGS` times, while the
-    window is the default one, the run fits and its time budget allows."""
+    window is the default one, the run fits and its time budget allows.
+
+    ``rules``: one a point; ``forced_eps3``: also the forced response of eq. (6) with this
+    amplitude (of a fixed ensemble: refused with a sequential rule)."""
+    if forced_eps3 is not None and rules[0].sequential:
+        raise ParameterError(
+            "forced = True runs a fixed ensemble: drop target_halfwidth / decide for it"
+        )
     clock = time.perf_counter()
-    out = list(_run_once(points, cfg, scheme, rules, progress, forced_eps3, clock))
-    asked = cfg.t_end
+    out = list(_run_once(points, cfg, rules, progress, forced_eps3, clock))
+    asked = cfg.grid.t_end
     for _ in range(T_DOUBLINGS):
         todo = [p for p, r in enumerate(out) if r.stopped_because == "window"]
-        if not todo or cfg.window is not None:
+        if not todo or cfg.method.window is not None:
             break
-        longer = cfg.replace(n_save=2 * cfg.n_save)
+        longer = cfg.replace(grid=cfg.grid.longer())
         try:
             check_feasible(longer, len(todo))
         except ParameterError:
@@ -75,9 +85,8 @@ def run_points(
         if elapsed + 2 * max(out[p].runtime_s for p in todo) > rules[todo[0]].max_seconds:
             break
         again = _run_once(
-            points.take(todo), longer, scheme, tuple(rules[p] for p in todo), progress, None,
-            clock,
-        )  # fmt: skip
+            points.take(todo), longer, tuple(rules[p] for p in todo), progress, None, clock
+        )
         for p, r in zip(todo, again, strict=True):
             out[p] = dataclasses.replace(r, t_end_asked=asked)
         cfg = longer
@@ -87,7 +96,6 @@ def run_points(
 def _run_once(
     points: Points,
     cfg: EnsembleConfig,
-    scheme: str | Scheme,
     rules: tuple[StoppingRule, ...],
     progress: bool,
     forced_eps3: float | None,
@@ -98,8 +106,8 @@ def _run_once(
     (``clock``: when the public call started, for its time budget)."""
     started, meter = clock, Meter()
     runs: list[Any] = [None] * len(points)
-    with jax.enable_x64(cfg.dtype == "float64"):
-        for (sch, law), idx in variants(points, cfg, scheme).items():
+    with jax.enable_x64(cfg.sampling.dtype == "float64"):
+        for (sch, law), idx in variants(points, cfg).items():
             sub, own = points.take(idx), tuple(rules[k] for k in idx)
             at, steps = _step_for_targets(sub, cfg, sch, law, own, meter)
             loop = LookLoop(own, steps, started, meter, progress)
@@ -109,7 +117,7 @@ def _run_once(
                 sq = run_chunks(
                     SquareSums(at, len(idx)), sub, at, sch, law, meter, progress=progress
                 )
-                responses = [forced(at.times, s, forced_eps3, at.paths) for s in sq]
+                responses = [forced(at.grid.times, s, forced_eps3, at.sampling.paths) for s in sq]
             for k, p in enumerate(idx):
                 runs[p] = (at, found[k], sch, law, responses[k])
     runtime = time.perf_counter() - started
@@ -141,7 +149,7 @@ def _step_for_targets(
     for _ in range(DT_HALVINGS):
         if not targets or max(s.value for s in steps) <= STEP_SHARE * min(targets):
             break
-        finer = cfg.replace(dt=0.5 * cfg.dt, steps_per_save=2 * cfg.steps_per_save)
+        finer = cfg.replace(grid=cfg.grid.finer(0.5))
         try:
             check_feasible(finer, len(points))
         except ParameterError:
@@ -162,9 +170,9 @@ def _result(
     runtime: float,
     meter: Meter,
 ) -> SimulationResult:
-    look, seed = r.look, int(points.seed[k])
-    if (look.paths and look.paths != cfg.paths) or seed != cfg.seed:
-        cfg = cfg.replace(paths=look.paths or cfg.paths, seed=seed)
+    look, seed, s = r.look, int(points.seed[k]), cfg.sampling
+    if (look.paths and look.paths != s.paths) or seed != s.seed:
+        cfg = cfg.replace(sampling=s.replace(paths=look.paths or s.paths, seed=seed))
     est = r.estimate
     return SimulationResult(
         growth_rate=est.rate,
@@ -176,7 +184,7 @@ def _result(
         config=cfg,
         variant=sch.name,
         noise="none" if law is None else law.name,
-        times=cfg.times,
+        times=cfg.grid.times,
         log_mean_q=look.found.log_mean_q,
         group_log_mean_q=look.found.groups,
         estimate=est,
@@ -190,6 +198,16 @@ def _result(
         looks=look.looks,
         decision=look.decision,
     )
+
+
+def _forcing(forced: bool, eps3: Any) -> float | None:
+    """The forcing amplitude of eq. (6) a run asks for: ``eps3`` checked when ``forced``, else
+    ``None`` (the homogeneous eq. 8 alone)."""
+    if not forced:
+        return None
+    if eps3 is None:
+        raise ParameterError("eps3 = None: a forced run (eq. 6) needs the forcing amplitude")
+    return float(check_real("eps3", eps3))
 
 
 def _initial_state(theta0: Any, dtheta0: Any) -> tuple[float, float]:
@@ -239,68 +257,17 @@ def simulate_batch(
     -------
     tuple of :class:`SimulationResult`, one per point, in order.
     """
-    amplitude = None
-    if forced:
-        if eps3 is None:
-            raise ParameterError("eps3 = None: a forced run (eq. 6) needs the forcing amplitude")
-        amplitude = float(check_real("eps3", eps3))
+    amplitude = _forcing(forced, eps3)
     pts = eq8_points(points, seed, 0.0 if amplitude is None else amplitude)
-    x0 = _initial_state(theta0, dtheta0)
-    return run_ensemble(pts, x0, forced_eps3=amplitude, **forwarded(locals(), ENSEMBLE))
-
-
-#: The keywords of an ensemble run that the public functions take (:func:`simulate`,
-#: :func:`simulate_batch`, :func:`sdesim.simulate_system`, ...) and hand on unchanged.
-ENSEMBLE = (
-    "paths", "t_end", "dt", "scheme", "noise", "estimator", "dtype", "save_every", "progress",
-    "window", "chunk", "replicas", "devices", "target_halfwidth", "decide", "max_paths",
-    "max_seconds",
-)  # fmt: skip
-
-
-def forwarded(scope: dict[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
-    """The keywords ``names`` from a public function's ``locals()``: its explicit signature
-    handed on in one line (the signature stays what readers and tools see)."""
-    return {n: scope[n] for n in names}
-
-
-def run_ensemble(
-    pts: Points,
-    x0: tuple[float, ...],
-    *,
-    paths: Any,
-    t_end: Any,
-    dt: Any,
-    scheme: str | Scheme,
-    noise: str,
-    estimator: str,
-    dtype: str,
-    save_every: Any,
-    progress: bool,
-    window: Any,
-    chunk: Any,
-    replicas: Any,
-    devices: Any,
-    target_halfwidth: Any,
-    decide: bool,
-    max_paths: int | None,
-    max_seconds: float | None,
-    forced_eps3: float | None = None,
-) -> tuple[SimulationResult, ...]:
-    """An ensemble of ``pts`` from ``x0``: its settings checked and frozen
-    (:func:`~sdesim.driver.config.make_config`), its stopping rules, its run
-    (:func:`run_points`)."""
     cfg = make_config(
         pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
-        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas, x0=x0, window=window,
-        devices=resolve_devices(devices),
+        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
+        x0=_initial_state(theta0, dtheta0), window=window, devices=resolve_devices(devices),
     )  # fmt: skip
-    rules = make_rules(len(pts), cfg.paths, target_halfwidth, decide, max_paths, max_seconds)
-    if forced_eps3 is not None and rules[0].sequential:
-        raise ParameterError(
-            "forced = True runs a fixed ensemble: drop target_halfwidth / decide for it"
-        )
-    return run_points(pts, cfg, scheme, rules, progress=progress, forced_eps3=forced_eps3)
+    rules = make_rules(
+        len(pts), cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds
+    )
+    return run_points(pts, cfg, rules, progress=progress, forced_eps3=amplitude)
 
 
 def simulate(
@@ -397,8 +364,16 @@ def simulate(
     >>> r.estimator, r.variant, r.ci95[0] < r.growth_rate < r.ci95[1]
     ('plain', 'strang-3pt', True)
     """
-    names = (*ENSEMBLE, "seed", "forced", "eps3", "theta0", "dtheta0")
-    (res,) = simulate_batch([(eta, omega, b, Omega, gamma)], **forwarded(locals(), names))
+    amplitude = _forcing(forced, eps3)
+    point = [(eta, omega, b, Omega, gamma)]
+    pts = eq8_points(point, seed, 0.0 if amplitude is None else amplitude)
+    cfg = make_config(
+        pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
+        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
+        x0=_initial_state(theta0, dtheta0), window=window, devices=resolve_devices(devices),
+    )  # fmt: skip
+    rules = make_rules(1, cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds)
+    (res,) = run_points(pts, cfg, rules, progress=progress, forced_eps3=amplitude)
     return res
 
 
@@ -466,8 +441,8 @@ def forced_response(
     sync = (
         0.0 if sync_amplitude is None else float(check_positive("sync_amplitude", sync_amplitude))
     )
-    sch, law = resolve(scheme, cfg.noise, float(gamma))
-    with jax.enable_x64(cfg.dtype == "float64"):
+    sch, law = resolve(cfg.method.scheme, cfg.method.noise, float(gamma))
+    with jax.enable_x64(cfg.sampling.dtype == "float64"):
         acc = SquareSums(cfg, 1)
         sq = run_chunks(acc, pts, cfg, sch, law, Meter(), progress=progress, sync_amplitude=sync)
-    return forced(cfg.times, sq[0], amplitude, cfg.paths)
+    return forced(cfg.grid.times, sq[0], amplitude, cfg.sampling.paths)

@@ -1,18 +1,29 @@
 """The settings of an ensemble run: built once from the public keywords, validated, frozen.
 
-:class:`EnsembleConfig` is what every layer below the public functions receives: the chunk
-programs take their static shape from it, the chunk loop its sizes, the results keep it as
-their ``config``.  :func:`make_config` is the one place where the keywords are checked, with
-messages that name the parameter and its allowed range, and where a run too large to be done
-is refused before anything is compiled (:func:`check_feasible`).
+Three small records, each checked once by its own ``make`` and then passed whole:
+
+- :class:`TimeGrid`: the step and the save grid, in whole steps (what a chunk program scans);
+- :class:`Sampling`: which paths, from which state, in which precision, in what chunks and
+  over which devices;
+- :class:`Method`: the scheme, the noise law and the estimator asked for (each resolved per
+  point later) and the fitting window.
+
+:class:`EnsembleConfig` holds the three: the chunk programs take their grid from it (a
+:class:`~sdesim.driver.programs.ProgramSpec` holds the :class:`TimeGrid` itself), the chunk
+loop its sizes, the results keep it as their ``config``.  When a run stops is its fourth
+part, one :class:`~sdesim.driver.sequential.StoppingRule` a point
+(:func:`~sdesim.driver.sequential.make_rules`).  :func:`make_config` is the one place where the
+public keywords become these records, with messages that name the parameter and its allowed
+range, and where a run too large to be done is refused before anything is compiled
+(:func:`check_feasible`).
 """
 
 from __future__ import annotations
 
 import functools
 import os
-from dataclasses import asdict, dataclass, field, replace
-from typing import Any
+from dataclasses import dataclass, field, replace
+from typing import Any, TypeVar, cast
 
 import numpy as np
 
@@ -29,6 +40,9 @@ from sdesim.schemes import NOISE_CHOICES, SCHEME_CHOICES, Scheme
 
 __all__ = [
     "EnsembleConfig",
+    "TimeGrid",
+    "Sampling",
+    "Method",
     "make_config",
     "check_feasible",
     "planned_bytes",
@@ -47,50 +61,72 @@ ESTIMATORS = ("auto", "plain", "robust")
 DTYPES = ("float64", "float32")
 
 
+_R = TypeVar("_R")
+
+
+class _Record:
+    """What the settings records share: a copy with some fields changed."""
+
+    def replace(self: _R, **changes: Any) -> _R:
+        """A copy with some fields changed (not validated again: for the driver's own use)."""
+        return replace(cast(Any, self), **changes)
+
+
 @dataclass(frozen=True)
-class EnsembleConfig:
-    """How an ensemble is run (not where: the parameter points travel apart).
+class TimeGrid(_Record):
+    """The time grid of a run, in whole steps: the paths advance by ``dt`` and are saved (and
+    renormalised) every ``steps_per_save`` steps, ``n_save`` times.
+
+    :meth:`make` builds it from the public keywords, checked; the constructor takes a grid
+    already in whole steps as it is (the driver's own :meth:`finer` and :meth:`longer` ones).
 
     Attributes
     ----------
-    scheme : the scheme asked for (``'default'`` or a variant of :mod:`sdesim.schemes`);
-        each point's result names the variant that ran.
-    noise : the noise law asked for (``'auto'``, ``'gaussian'``, ``'three-point'``).
     dt : time step [model time].
     steps_per_save, n_save : the save grid is ``k steps_per_save dt``, ``k = 0 .. n_save``.
-    paths : paths per point.
-    chunk : paths per compiled chunk, over all devices (a memory bound; no effect on results).
-    dtype : ``'float64'`` or ``'float32'``.
-    seed : the seed of every path's key.
-    estimator : ``'auto'``, ``'plain'`` or ``'robust'``.
-    replicas : groups of the cloning estimator (each a population of ``4 m`` paths and one of
-        ``m``), or ``None`` for :func:`sdesim.estimators.population_layout`'s choice.
-    x0 : the initial state (eq. 8: ``(th, th')``; a system: ``x(0)``).
-    window : the fitting window, or ``None`` for the second half of the grid.
-    devices : the jax devices the paths are split over.
     """
 
-    scheme: str
-    noise: str
     dt: float
     steps_per_save: int
     n_save: int
-    paths: int
-    chunk: int = 8192
-    dtype: str = "float64"
-    seed: int = 0
-    estimator: str = "auto"
-    replicas: int | None = None
-    x0: tuple[float, ...] = (1.0, 0.0)
-    window: tuple[float, float] | None = None
-    devices: tuple[Any, ...] = field(default=(), repr=False)
+
+    @classmethod
+    def make(cls, fastest: np.ndarray, t_end: Any, dt: Any, save_every: Any) -> TimeGrid:
+        """The grid of the public ``t_end``, ``dt`` and ``save_every`` [model time], checked
+        (``dt < t_end``, ``max(fastest) dt <= MAX_PHASE_STEP`` with ``fastest`` the points'
+        fastest angular frequencies [rad/time], shape ``(P,)``; ``dt <= save_every <=
+        t_end``) and rounded: ``save_every`` to whole steps, ``t_end`` to whole saves."""
+        t_end = float(check_positive("t_end", t_end))
+        dt = float(check_positive("dt", dt))
+        if not dt < t_end:
+            raise ParameterError(
+                f"dt = {dt:g} is outside the allowed range: must be < t_end = {t_end:g}"
+            )
+        top = float(np.max(fastest))
+        limit = MAX_PHASE_STEP / top
+        if dt > limit:
+            raise ParameterError(
+                f"dt = {dt:g} is too coarse to resolve max(omega, Omega) = {top:g}: must be "
+                f"<= {limit:g} (max(omega, Omega) dt <= {MAX_PHASE_STEP:g})"
+            )
+        if t_end / dt > MAX_PATH_STEPS:  # before any count is formed (1e-308 steps overflow)
+            raise ParameterError(
+                f"dt = {dt:g} with t_end = {t_end:g} asks for {t_end / dt:.3g} steps a path, "
+                f"more than the {MAX_PATH_STEPS:.0e} path-steps a run may take: raise dt or "
+                "lower t_end"
+            )
+        save_every = float(check_real("save_every", save_every, lo=dt, hi=t_end))
+        steps = max(1, round(save_every / dt))
+        return cls(dt, steps, max(1, round(t_end / (steps * dt))))
 
     @property
     def save_every(self) -> float:
+        """The save interval [model time]."""
         return self.steps_per_save * self.dt
 
     @property
     def t_end(self) -> float:
+        """The end time [model time], on the save grid."""
         return self.n_save * self.save_every
 
     @property
@@ -103,61 +139,142 @@ class EnsembleConfig:
         """The save grid, shape ``(n_save + 1,)`` (made once: every layer and result reads it)."""
         return np.arange(self.n_save + 1) * self.save_every
 
+    def finer(self, f: float) -> TimeGrid:
+        """The same save grid with the step ``f dt`` (``f = 1/2, 1/4``: whole steps a save)."""
+        return TimeGrid(f * self.dt, round(self.steps_per_save / f), self.n_save)
+
+    def longer(self) -> TimeGrid:
+        """The grid of twice the saves: ``t_end`` doubled, the step and the saves' spacing kept."""
+        return TimeGrid(self.dt, self.steps_per_save, 2 * self.n_save)
+
+
+@dataclass(frozen=True)
+class Sampling(_Record):
+    """Which paths a run draws and how it computes them.
+
+    Attributes
+    ----------
+    paths : paths per point.
+    seed : the seed of every path's key (the first point's when each has its own: every
+        result carries its own).
+    x0 : the initial state of every path (eq. 8: ``(th, th')``; a system: ``x(0)``).
+    dtype : ``'float64'`` or ``'float32'``.
+    chunk : paths per compiled chunk, over all devices (a memory bound; no effect on results).
+    devices : the jax devices the paths are split over (no effect on results either).
+    """
+
+    paths: int
+    seed: int = 0
+    x0: tuple[float, ...] = (1.0, 0.0)
+    dtype: str = "float64"
+    chunk: int = 8192
+    devices: tuple[Any, ...] = field(default=(), repr=False)
+
+    @classmethod
+    def make(
+        cls, paths: Any, chunk: Any, dtype: Any, x0: Any, devices: tuple[Any, ...], seed: int
+    ) -> Sampling:
+        """The public ``paths`` (``>= 2``), ``chunk`` (``>= 1``) and ``dtype``, checked; ``x0``
+        (checked by the caller: eq. 8's and a system's differ), the devices (resolved,
+        :func:`~sdesim.driver.mesh.resolve_devices`) and the seed (the points') as given."""
+        return cls(
+            paths=check_int("paths", paths, lo=2),
+            chunk=check_int("chunk", chunk, lo=1),
+            dtype=check_choice("dtype", dtype, DTYPES),
+            x0=tuple(float(v) for v in x0),
+            devices=devices,
+            seed=seed,
+        )
+
+
+@dataclass(frozen=True)
+class Method(_Record):
+    """How the paths are stepped and their rate read: what was asked for, each choice
+    resolved per point later (the scheme and noise law by the point's gamma,
+    :func:`~sdesim.driver.runs.variants`; ``'auto'`` estimator by the plain run's tail
+    diagnostic, :func:`~sdesim.driver.runs.choose_estimator`).
+
+    Attributes
+    ----------
+    scheme : ``'default'``, a variant's name (:mod:`sdesim.schemes`) or a :class:`Scheme`;
+        each point's result names the variant that ran.
+    noise : the noise law (``'auto'``, ``'gaussian'``, ``'three-point'``).
+    estimator : ``'auto'``, ``'plain'`` or ``'robust'``.
+    replicas : groups of the cloning estimator (each a population of ``4 m`` paths and one of
+        ``m``), or ``None`` for :func:`sdesim.estimators.population_layout`'s choice.
+    window : the fitting window ``(t0, t1)`` [model time], or ``None`` for the second half of
+        the grid.  Here, not in the :class:`TimeGrid`: the chunk programs, whose cache key
+        holds the grid, never read it.
+    """
+
+    scheme: str | Scheme = "default"
+    noise: str = "auto"
+    estimator: str = "auto"
+    replicas: int | None = None
+    window: tuple[float, float] | None = None
+
+    @classmethod
+    def make(cls, scheme: Any, noise: Any, estimator: Any, replicas: Any, window: Any) -> Method:
+        """The public ``scheme``, ``noise``, ``estimator`` (one of their names; a
+        :class:`Scheme` as given) and ``replicas`` (``None`` or ``>= 2``), checked; ``window``
+        as two floats (its range is checked against the grid, :func:`make_config`)."""
+        if not isinstance(scheme, Scheme):
+            scheme = check_choice("scheme", scheme, SCHEME_CHOICES)
+        return cls(
+            scheme=scheme,
+            noise=check_choice("noise", noise, NOISE_CHOICES),
+            estimator=check_choice("estimator", estimator, ESTIMATORS),
+            replicas=None if replicas is None else check_int("replicas", replicas, lo=2),
+            window=None if window is None else (float(window[0]), float(window[1])),
+        )
+
+    @property
+    def scheme_name(self) -> str:
+        """The scheme asked for, by name (``'default'`` or a variant's)."""
+        return self.scheme.name if isinstance(self.scheme, Scheme) else self.scheme
+
+
+@dataclass(frozen=True)
+class EnsembleConfig(_Record):
+    """How an ensemble is run (not where: the parameter points travel apart).
+
+    Attributes
+    ----------
+    grid : the step and the save grid (:class:`TimeGrid`).
+    sampling : the paths and how they are computed (:class:`Sampling`).
+    method : the scheme, noise law, estimator and window asked for (:class:`Method`).
+    """
+
+    grid: TimeGrid
+    sampling: Sampling
+    method: Method
+
     @property
     def layout(self) -> PopulationLayout:
         """The cloning estimator's groups for these paths."""
-        return population_layout(self.paths, self.replicas)
-
-    @property
-    def theta0(self) -> float:
-        """Eq. (8)'s initial angle ``th(0)`` (``x0[0]``)."""
-        return self.x0[0]
-
-    @property
-    def dtheta0(self) -> float:
-        """Eq. (8)'s initial rate ``th'(0)`` (``x0[1]``)."""
-        return self.x0[1]
-
-    def replace(self, **changes: Any) -> EnsembleConfig:
-        """A copy with some fields changed (not validated again: for the driver's own use)."""
-        return replace(self, **changes)
+        return population_layout(self.sampling.paths, self.method.replicas)
 
     def as_dict(self) -> dict[str, Any]:
         """The settings as plain values (devices as their count), for JSON and saved runs."""
-        out = asdict(self)
-        out.update(
-            devices=len(self.devices),
-            x0=list(self.x0),
-            t_end=self.t_end,
-            save_every=self.save_every,
-            window=None if self.window is None else list(self.window),
-        )
-        return out
-
-
-def _grid(fastest: np.ndarray, t_end: Any, dt: Any, save_every: Any) -> tuple[float, int, int]:
-    t_end = float(check_positive("t_end", t_end))
-    dt = float(check_positive("dt", dt))
-    if not dt < t_end:
-        raise ParameterError(
-            f"dt = {dt:g} is outside the allowed range: must be < t_end = {t_end:g}"
-        )
-    top = float(np.max(fastest))
-    limit = MAX_PHASE_STEP / top
-    if dt > limit:
-        raise ParameterError(
-            f"dt = {dt:g} is too coarse to resolve max(omega, Omega) = {top:g}: must be "
-            f"<= {limit:g} (max(omega, Omega) dt <= {MAX_PHASE_STEP:g})"
-        )
-    if t_end / dt > MAX_PATH_STEPS:  # before any count is formed (1e-308 steps overflow)
-        raise ParameterError(
-            f"dt = {dt:g} with t_end = {t_end:g} asks for {t_end / dt:.3g} steps a path, more "
-            f"than the {MAX_PATH_STEPS:.0e} path-steps a run may take: raise dt or lower t_end"
-        )
-    save_every = float(check_real("save_every", save_every, lo=dt, hi=t_end))
-    steps = max(1, round(save_every / dt))
-    n_save = max(1, round(t_end / (steps * dt)))
-    return dt, steps, n_save
+        g, s, m = self.grid, self.sampling, self.method
+        return {
+            "scheme": m.scheme_name,
+            "noise": m.noise,
+            "dt": g.dt,
+            "steps_per_save": g.steps_per_save,
+            "n_save": g.n_save,
+            "paths": s.paths,
+            "chunk": s.chunk,
+            "dtype": s.dtype,
+            "seed": s.seed,
+            "estimator": m.estimator,
+            "replicas": m.replicas,
+            "x0": list(s.x0),
+            "window": None if m.window is None else list(m.window),
+            "devices": len(s.devices),
+            "t_end": g.t_end,
+            "save_every": g.save_every,
+        }
 
 
 def make_config(
@@ -178,43 +295,28 @@ def make_config(
     window: Any = None,
     homogeneous: bool = True,
 ) -> EnsembleConfig:
-    """Check the public keywords (for ``points`` already checked) and freeze them; the
-    defaults are :func:`sdesim.simulate`'s.
+    """The public keywords (for ``points`` already checked) as one :class:`EnsembleConfig`:
+    each record checked by its ``make``, then what they must satisfy together (the cloning
+    groups, :func:`check_feasible`, the window on the grid). The defaults are
+    :func:`sdesim.simulate`'s; ``devices`` are resolved
+    (:func:`~sdesim.driver.mesh.resolve_devices`).
 
     ``x0`` is the initial state, one number per state variable. ``homogeneous=False`` is for
     forced runs alone (eq. 6): they may start at rest and fit no growth rate. The seed is the
     points' (the first point's, when each has its own: every result carries its own).
     """
-    dt_, steps, n_save = _grid(points.fastest, t_end, dt, save_every)
-    name = (
-        scheme.name
-        if isinstance(scheme, Scheme)
-        else check_choice("scheme", scheme, SCHEME_CHOICES)
-    )
-    cfg = EnsembleConfig(
-        scheme=name,
-        noise=check_choice("noise", noise, NOISE_CHOICES),
-        dt=dt_,
-        steps_per_save=steps,
-        n_save=n_save,
-        paths=check_int("paths", paths, lo=2),
-        chunk=check_int("chunk", chunk, lo=1),
-        dtype=check_choice("dtype", dtype, DTYPES),
-        seed=int(points.seed[0]),
-        estimator=check_choice("estimator", estimator, ESTIMATORS),
-        replicas=None if replicas is None else check_int("replicas", replicas, lo=2),
-        x0=tuple(float(v) for v in x0),
-        window=None if window is None else (float(window[0]), float(window[1])),
-        devices=devices,
-    )
-    if cfg.estimator == "robust":
+    grid = TimeGrid.make(points.fastest, t_end, dt, save_every)
+    method = Method.make(scheme, noise, estimator, replicas, window)
+    sampling = Sampling.make(paths, chunk, dtype, x0, devices, seed=int(points.seed[0]))
+    cfg = EnsembleConfig(grid, sampling, method)
+    if method.estimator == "robust":
         cfg.layout  # noqa: B018 - raises when the paths cannot make the cloning groups
     check_feasible(cfg, len(points))  # first: the window's check builds the save grid
     if homogeneous:
-        if not any(cfg.x0):
-            shown = ", ".join(f"{v:g}" for v in cfg.x0)
+        if not any(sampling.x0):
+            shown = ", ".join(f"{v:g}" for v in sampling.x0)
             raise ParameterError(f"x0 = ({shown}): the zero solution has no growth rate")
-        window_mask(cfg.times, cfg.window)  # the window must hold enough of the grid
+        window_mask(grid.times, method.window)  # the window must hold enough of the grid
     return cfg
 
 
@@ -228,30 +330,32 @@ def _memory_bytes() -> float:
 def planned_bytes(cfg: EnsembleConfig, n_points: int) -> float:
     """Memory a run plans to hold at once: the chunk's state and increments on the devices,
     the per-block statistics of one chunk and the host's accumulators (8 bytes a number)."""
-    chunk = min(cfg.chunk, cfg.paths) * n_points
+    s = cfg.sampling
+    chunk = min(s.chunk, s.paths) * n_points
     state = 12 * chunk  # state, coefficients and the loop's temporaries
     draws = 256 * 2 * chunk  # at most one Gaussian draw of 256 steps x 2 sub-intervals
-    blocks = max(1, min(cfg.chunk, cfg.paths) // 128) * n_points
-    groups = 2 * (cfg.replicas or 8)
+    blocks = max(1, min(s.chunk, s.paths) // 128) * n_points
+    groups = 2 * (cfg.method.replicas or 8)
     per_save = 3 * max(blocks, groups * n_points) + 3 * 32 * n_points
-    return 8.0 * (state + draws + 2 * (cfg.n_save + 1) * per_save)
+    return 8.0 * (state + draws + 2 * (cfg.grid.n_save + 1) * per_save)
 
 
 def check_feasible(cfg: EnsembleConfig, n_points: int) -> None:
     """Refuse, before compiling, a run whose step count or memory cannot be met here."""
-    path_steps = float(cfg.paths) * cfg.steps * n_points
+    g, paths = cfg.grid, cfg.sampling.paths
+    path_steps = float(paths) * g.steps * n_points
     if path_steps > MAX_PATH_STEPS:
         hours = path_steps / 2e8 / 3600
         raise ParameterError(
-            f"dt = {cfg.dt:g} with t_end = {cfg.t_end:g} and paths = {cfg.paths} asks for "
-            f"{path_steps:.3g} path-steps ({cfg.steps:.3g} steps a path), more than the "
+            f"dt = {g.dt:g} with t_end = {g.t_end:g} and paths = {paths} asks for "
+            f"{path_steps:.3g} path-steps ({g.steps:.3g} steps a path), more than the "
             f"{MAX_PATH_STEPS:.0e} allowed (about {hours:.3g} h at 2e8 path-steps/s, an "
             "extrapolation): raise dt or lower t_end or paths"
         )
     need, have = planned_bytes(cfg, n_points), MEMORY_SHARE * _memory_bytes()
     if need > have:
         raise ParameterError(
-            f"save_every = {cfg.save_every:g} over t_end = {cfg.t_end:g} ({cfg.n_save} save "
+            f"save_every = {g.save_every:g} over t_end = {g.t_end:g} ({g.n_save} save "
             f"points) needs about {need / 1e9:.3g} GB, more than the {have / 1e9:.3g} GB this "
             "machine allows a run: raise save_every or lower t_end, chunk or the points"
         )

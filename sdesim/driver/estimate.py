@@ -52,11 +52,12 @@ class PointEstimate:
 def estimate_points(
     points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None, loop: LookLoop
 ) -> list[PointEstimate]:
-    """Each point's estimate with the estimator ``cfg.estimator`` asks for (module docstring)."""
+    """Each point's estimate with the estimator ``cfg.method`` asks for (module docstring)."""
+    asked = cfg.method.estimator
     out: list[PointEstimate | None] = [None] * len(points)
     # point -> (plain estimate, diagnostics, why) of the points the cloning groups run
     cloned: dict[int, tuple[GrowthRateEstimate | None, TailDiagnostics | None, str]] = {}
-    if cfg.estimator == "robust":
+    if asked == "robust":
         cloned = {p: (None, None, "requested") for p in range(len(points))}
     else:
         pilot = PlainRun(cfg, points)
@@ -64,7 +65,7 @@ def estimate_points(
         plain, why = [], {}
         for p, f in enumerate(first):
             exact = f.estimate.budget.fit > 0  # the Floquet form held
-            use, why[p] = choose_estimator(cfg.estimator, f.diagnostics, cfg, exact)
+            use, why[p] = choose_estimator(asked, f.diagnostics, cfg, exact)
             if use:
                 cloned[p] = (with_step(f.estimate, loop.steps[p]), f.diagnostics, why[p])
             else:

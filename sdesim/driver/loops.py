@@ -79,11 +79,12 @@ class PlainSums:
     offset = 0
 
     def __init__(self, cfg: EnsembleConfig, log_q0: np.ndarray, block: int | None = None):
-        self.cfg, self.group = cfg, block or block_size(cfg.paths)
+        paths = cfg.sampling.paths
+        self.cfg, self.group = cfg, block or block_size(paths)
         self.log_q0 = np.asarray(log_q0, dtype=float)  # log Q(0) per point
-        self.acc = np.full((len(self.log_q0), BATCHES, cfg.n_save, 3), -np.inf)
+        self.acc = np.full((len(self.log_q0), BATCHES, cfg.grid.n_save, 3), -np.inf)
         self.counts = np.zeros(BATCHES, dtype=np.int64)
-        self.total, self.done = cfg.paths, 0
+        self.total, self.done = paths, 0
 
     def grow(self, paths: int) -> None:
         """Ask for ``paths`` paths in all (the next run adds the missing ones).
@@ -102,7 +103,8 @@ class PlainSums:
         return out
 
     def chunk_paths(self, ndev: int) -> int:
-        return _round_chunk(self.cfg.chunk, self.group * ndev, self.cfg.paths)
+        s = self.cfg.sampling
+        return _round_chunk(s.chunk, self.group * ndev, s.paths)
 
     def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
         merge_blocks(self, first, out, valid)
@@ -165,7 +167,7 @@ class PopulationCurves:
         self.log_q0 = np.asarray(log_q0, dtype=float)
         self.count, self.done = count, 0
         self.first_total = count * size  # fixes the chunk: growing compiles nothing new
-        self.acc = np.empty((len(self.log_q0), 0, cfg.n_save))
+        self.acc = np.empty((len(self.log_q0), 0, cfg.grid.n_save))
 
     @property
     def total(self) -> int:
@@ -182,7 +184,7 @@ class PopulationCurves:
 
     def chunk_paths(self, ndev: int) -> int:
         m = self.group
-        npop = max(1, min(self.cfg.chunk, self.first_total) // m)
+        npop = max(1, min(self.cfg.sampling.chunk, self.first_total) // m)
         return -(-npop // ndev) * ndev * m  # whole populations on every device; extras dropped
 
     def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
@@ -208,13 +210,14 @@ class PowerSums:
     offset = 0
 
     def __init__(self, cfg: EnsembleConfig, log_q0: np.ndarray, powers: tuple[float, ...]):
-        self.cfg, self.group, self.powers = cfg, block_size(cfg.paths), tuple(powers)
+        paths = cfg.sampling.paths
+        self.cfg, self.group, self.powers = cfg, block_size(paths), tuple(powers)
         self.log_q0 = np.asarray(log_q0, dtype=float)
         k = len(self.powers)
-        self.acc = np.zeros((len(self.log_q0), BATCHES, cfg.n_save, k + 1))
+        self.acc = np.zeros((len(self.log_q0), BATCHES, cfg.grid.n_save, k + 1))
         self.acc[..., :k] = -np.inf
         self.counts = np.zeros(BATCHES, dtype=np.int64)
-        self.total, self.done = cfg.paths, 0
+        self.total, self.done = paths, 0
 
     chunk_paths = PlainSums.chunk_paths
 
@@ -248,9 +251,10 @@ class SquareSums:
     offset = 0
 
     def __init__(self, cfg: EnsembleConfig, n_points: int):
-        self.cfg, self.group = cfg, block_size(cfg.paths)
-        self.acc = np.zeros((n_points, cfg.n_save))
-        self.total, self.done = cfg.paths, 0
+        paths = cfg.sampling.paths
+        self.cfg, self.group = cfg, block_size(paths)
+        self.acc = np.zeros((n_points, cfg.grid.n_save))
+        self.total, self.done = paths, 0
 
     chunk_paths = PlainSums.chunk_paths
 
@@ -259,8 +263,9 @@ class SquareSums:
             self.acc += out[:, :, b].T
 
     def result(self) -> np.ndarray:
-        start = np.full((self.acc.shape[0], 1), self.cfg.x0[0] ** 2)
-        return np.concatenate([start, self.acc / self.cfg.paths], axis=1)
+        s = self.cfg.sampling
+        start = np.full((self.acc.shape[0], 1), s.x0[0] ** 2)
+        return np.concatenate([start, self.acc / s.paths], axis=1)
 
 
 def _round_chunk(chunk: int, group: int, paths: int) -> int:
@@ -280,31 +285,30 @@ def run_chunks(
     sync_amplitude: float = 0.0,
 ) -> Any:
     """Run the chunks of ``acc``'s paths not yet run for ``points``; return ``acc.result()``."""
-    ndev = len(cfg.devices)
+    grid, sampling = cfg.grid, cfg.sampling
+    ndev = len(sampling.devices)
     chunk = acc.chunk_paths(ndev)
     spec = ProgramSpec(
         scheme=scheme,
         noise=noise,
-        dt=cfg.dt,
-        steps_per_save=cfg.steps_per_save,
-        n_save=cfg.n_save,
+        grid=grid,
         chunk=chunk // ndev,
         group=acc.group,
         points=len(points),
-        dtype=cfg.dtype,
+        dtype=sampling.dtype,
         reduction=acc.reduction,
-        x0=cfg.x0,
+        x0=sampling.x0,
         independent=points.independent,
         structure=points.structure,
         sync_amplitude=sync_amplitude,
         power=getattr(acc, "power", 1.0),
         powers=getattr(acc, "powers", ()),
     )
-    dtype = np.dtype(cfg.dtype)
-    host = scheme.host_params(points.params, cfg.dt)
+    dtype = np.dtype(sampling.dtype)
+    host = scheme.host_params(points.params, grid.dt)
     params = jax.tree_util.tree_map(lambda a: np.asarray(a, dtype=dtype), host)
-    ran = drive(acc, spec, cfg.devices, params, points.seed, chunk, meter, progress=progress)
-    meter.path_steps += float(ran) * cfg.steps * len(points)
+    ran = drive(acc, spec, sampling.devices, params, points.seed, chunk, meter, progress=progress)
+    meter.path_steps += float(ran) * grid.steps * len(points)
     return acc.result()
 
 

@@ -38,6 +38,7 @@ import jax.numpy as jnp
 from jax import lax
 
 from sdesim import noise as noise_mod
+from sdesim.driver.config import TimeGrid
 from sdesim.estimators import cloning_step, tree_sum
 from sdesim.model import synchronised_gamma
 from sdesim.noise import Noise
@@ -50,7 +51,8 @@ __all__ = ["ProgramSpec", "PathAxis", "PROGRAMS", "block_stats", "pow2", "split_
 class ProgramSpec:
     """Static configuration of one compiled chunk program (a cache key).
 
-    ``chunk`` is the chunk of *one* device; ``group`` is the paths per reduction block
+    ``grid`` is the run's own :class:`~sdesim.driver.config.TimeGrid` (the step ``dt`` and the
+    save grid the program scans); ``chunk`` is the chunk of *one* device; ``group`` is the paths per reduction block
     (``plain``, ``forced``) or per replica population (``robust``); ``independent``: the points
     have seeds of their own (:class:`sdesim.driver.points.Points`), so their random numbers
     carry a points axis; ``structure`` is the points' own (``None`` for eq. 8, a system's shape
@@ -59,9 +61,7 @@ class ProgramSpec:
 
     scheme: Scheme
     noise: Noise | None
-    dt: float
-    steps_per_save: int
-    n_save: int
+    grid: TimeGrid
     chunk: int
     group: int
     points: int
@@ -77,8 +77,8 @@ class ProgramSpec:
     @property
     def steps_per_draw(self) -> int:
         if self.noise is None:
-            return self.steps_per_save
-        return self.noise.steps_per_draw(self.steps_per_save)
+            return self.grid.steps_per_save
+        return self.noise.steps_per_draw(self.grid.steps_per_save)
 
     def build(self) -> Any:
         """The per-device body ``(params, seeds, indices, valid) -> output`` of this program."""
@@ -114,7 +114,7 @@ def _lanes(params: Any) -> Any:
 def _initial(spec: ProgramSpec, params: Any, seed: jax.Array, indices: jax.Array):
     dt = jnp.dtype(spec.dtype)
     sch = spec.scheme
-    coeffs = sch.prepare(_lanes(params), spec.dt)
+    coeffs = sch.prepare(_lanes(params), spec.grid.dt)
 
     def phases(s):
         return jax.vmap(lambda i: noise_mod.initial_phase(noise_mod.path_key(s, i), dt))(indices)
@@ -143,8 +143,8 @@ def _steps(spec: ProgramSpec, coeffs: Any, state: Any, raw: Any, n: int, gamma_o
         dw = None
         if r is not None:  # (dim, [points,] chunk): the law decodes (dim, lanes)
             flat = r.reshape(r.shape[:1] + (-1,))
-            dw = spec.noise.decode(flat, spec.dt, sch.noise_fractions, dtype).reshape(r.shape)
-        return sch.step(s, c, dw, spec.dt)
+            dw = spec.noise.decode(flat, spec.grid.dt, sch.noise_fractions, dtype).reshape(r.shape)
+        return sch.step(s, c, dw, spec.grid.dt)
 
     xs = jnp.zeros((n,), dtype) if raw is None else raw
     state, _ = lax.scan(lambda s, r: (one(s, None if raw is None else r), None), state, xs)
@@ -158,7 +158,7 @@ def _advance(spec: ProgramSpec, coeffs: Any, stream: Any, state: Any, j: Any, ga
     shorter last one); ``gamma_of(state)``, when given, sets each path's phase noise at every
     step (the synchronisation law of :func:`sdesim.forced_response`).
     """
-    per, total = spec.steps_per_draw, spec.steps_per_save
+    per, total = spec.steps_per_draw, spec.grid.steps_per_save
     full, rest = divmod(total, per)
     draws = full + (rest > 0)
     dim, dtype = spec.scheme.noise_dim, jnp.dtype(spec.dtype)
@@ -258,7 +258,7 @@ def _renormalised(spec: ProgramSpec, reduce: Any):
             state = sch.wrap(sch.rescale(state, pow2(-k, r.dtype)))
             return (state, octaves), reduce(octaves, r, valid)
 
-        _, out = lax.scan(outer, (state, octaves), jnp.arange(spec.n_save, dtype=jnp.uint32))
+        _, out = lax.scan(outer, (state, octaves), jnp.arange(spec.grid.n_save, dtype=jnp.uint32))
         return out  # (n_save, points, chunk // group, statistics)
 
     return run
@@ -296,7 +296,7 @@ def _robust(spec: ProgramSpec):
             state = jax.tree_util.tree_map(pick, sch.rescale(state, lax.rsqrt(q)))
             return sch.wrap(state), log_mean_w
 
-        _, out = lax.scan(outer, state, jnp.arange(spec.n_save, dtype=jnp.uint32))
+        _, out = lax.scan(outer, state, jnp.arange(spec.grid.n_save, dtype=jnp.uint32))
         return out  # (n_save, points, chunk // group)
 
     return run
@@ -319,7 +319,7 @@ def _forced(spec: ProgramSpec):
             sq = tree_sum((th * th).reshape(th.shape[:-1] + (-1, spec.group)))
             return sch.wrap(state), sq
 
-        _, out = lax.scan(outer, state, jnp.arange(spec.n_save, dtype=jnp.uint32))
+        _, out = lax.scan(outer, state, jnp.arange(spec.grid.n_save, dtype=jnp.uint32))
         return out  # (n_save, points, chunk // group)
 
     return run

@@ -73,7 +73,7 @@ class SimulationResult:
     params : ``{'eta', 'omega', 'b', 'Omega', 'gamma'}``.
     config : the run's settings (:class:`~sdesim.driver.EnsembleConfig`), shared by the
         points of a batch; ``paths``, ``t_end``, ``dt``, ``save_every``, ``scheme``,
-        ``seed``, ``dtype`` read through to it.
+        ``seed``, ``dtype`` read through to its grid, sampling and method.
     variant : the scheme variant that ran this point (``'strang-3pt'``, ``'yoshida4'``, ...).
     noise : the noise law it ran with (``'three-point'``, ``'gaussian'``, ``'none'``).
     times : shape ``(T,)``, the save grid ``0, save_every, ..., t_end``.
@@ -137,13 +137,13 @@ class SimulationResult:
         run = self.runtime_s - self.compile_s
         return self.path_steps / run if run > 0 else float("nan")
 
-    paths = property(lambda self: self.config.paths, doc="paths per point")
-    t_end = property(lambda self: self.config.t_end, doc="end time, on the save grid")
-    dt = property(lambda self: self.config.dt, doc="time step")
-    save_every = property(lambda self: self.config.save_every, doc="save interval")
-    scheme = property(lambda self: self.config.scheme, doc="the scheme asked for")
-    seed = property(lambda self: self.config.seed, doc="seed")
-    dtype = property(lambda self: self.config.dtype, doc="float64 or float32")
+    paths = property(lambda self: self.config.sampling.paths, doc="paths per point")
+    t_end = property(lambda self: self.config.grid.t_end, doc="end time, on the save grid")
+    dt = property(lambda self: self.config.grid.dt, doc="time step")
+    save_every = property(lambda self: self.config.grid.save_every, doc="save interval")
+    scheme = property(lambda self: self.config.method.scheme_name, doc="the scheme asked for")
+    seed = property(lambda self: self.config.sampling.seed, doc="seed")
+    dtype = property(lambda self: self.config.sampling.dtype, doc="float64 or float32")
 
     def as_dict(self) -> dict[str, Any]:
         """What ``sdesim simulate --json`` prints: what the run found (the keys a saved run
@@ -174,7 +174,7 @@ class SimulationResult:
             "save_every": self.save_every,
             "scheme_variant": self.variant,
             "noise": self.noise,
-            "devices": len(self.config.devices),
+            "devices": len(self.config.sampling.devices),
             "runtime_s": self.runtime_s,
             "compile_s": self.compile_s,
             "path_steps_per_s": self.path_steps_per_s,

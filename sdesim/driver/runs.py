@@ -108,7 +108,7 @@ class PlainRun:
     unit = 1  # looks at any number of paths
 
     def __init__(self, cfg: EnsembleConfig, points: Points):
-        self.cfg, self.acc = cfg, PlainSums(cfg, points.log_q0(cfg.x0))
+        self.cfg, self.acc = cfg, PlainSums(cfg, points.log_q0(cfg.sampling.x0))
         self.last_s = 0.0
 
     @property
@@ -129,7 +129,7 @@ class PlainRun:
         cfg, started = self.cfg, time.perf_counter()
         stats, counts = run_chunks(self.acc, points, cfg, sch, law, meter, progress=progress)
         self.last_s = time.perf_counter() - started
-        end = int(np.nonzero(window_mask(cfg.times, cfg.window))[0][-1])
+        end = int(np.nonzero(window_mask(cfg.grid.times, cfg.method.window))[0][-1])
         trace = points.trace
         return [
             self._found(stats[p], counts, end, _frequencies(points, p), float(trace[p]))
@@ -148,7 +148,8 @@ class PlainRun:
         point's ``tr A0``, :attr:`~sdesim.driver.points.Points.trace`)."""
         cfg = self.cfg
         log_sum = stats[:, :, 0]
-        est = plain_estimate(cfg.times, log_sum, counts, cfg.window, freqs, trace=trace)
+        times, window = cfg.grid.times, cfg.method.window
+        est = plain_estimate(times, log_sum, counts, window, freqs, trace=trace)
         tot = np.logaddexp.reduce(stats[:, end, :2], axis=0)
         diag = tail_diagnostics(tot[0], tot[1], float(stats[:, end, 2].max()), self.paths)
         with np.errstate(divide="ignore", invalid="ignore"):  # empty batches: -inf
@@ -165,7 +166,7 @@ class CloningRun:
     estimator = "robust"
 
     def __init__(self, cfg: EnsembleConfig, points: Points, power: float = 1.0):
-        lay, log_q0 = cfg.layout, points.log_q0(cfg.x0)
+        lay, log_q0 = cfg.layout, points.log_q0(cfg.sampling.x0)
         self.cfg, self.layout, self.last_s = cfg, lay, 0.0
         self.large = PopulationCurves(cfg, log_q0, lay.large, lay.groups, 0, power)
         self.small = PopulationCurves(
@@ -205,7 +206,12 @@ class CloningRun:
         out = []
         for k in range(len(points)):
             est = cloning_estimate(
-                cfg.times, big[k], cfg.window, _frequencies(points, k), small=small[k], ratio=r
+                cfg.grid.times,
+                big[k],
+                cfg.method.window,
+                _frequencies(points, k),
+                small=small[k],
+                ratio=r,
             )
             curves = (r * big[k] - small[k]) / (r - 1)  # each group's extrapolated log E[Q]
             out.append(Found(est, None, curves.mean(axis=0), curves))
@@ -243,14 +249,16 @@ def choose_estimator(
     return use, why
 
 
-def variants(points: Points, cfg: EnsembleConfig, scheme: str | Scheme) -> dict[Any, list[int]]:
-    """The points grouped by the (variant, noise law) that runs them: one program per group
-    (``'default'`` runs gamma = 0 and gamma > 0 with different variants).  Eq. (8)'s points
-    resolve with :func:`sdesim.schemes.resolve`, a system's with its shape's own."""
+def variants(points: Points, cfg: EnsembleConfig) -> dict[Any, list[int]]:
+    """The points grouped by the (variant, noise law) that runs them, from the scheme and
+    noise law ``cfg.method`` asks for: one program per group (``'default'`` runs gamma = 0 and
+    gamma > 0 with different variants).  Eq. (8)'s points resolve with
+    :func:`sdesim.schemes.resolve`, a system's with its shape's own."""
     from sdesim.schemes import resolve
 
     pick = resolve if points.structure is None else points.structure.resolve
+    asked = cfg.method
     groups: dict[Any, list[int]] = {}
     for k, gamma in enumerate(points.gamma):
-        groups.setdefault(pick(scheme, cfg.noise, float(gamma)), []).append(k)
+        groups.setdefault(pick(asked.scheme, asked.noise, float(gamma)), []).append(k)
     return groups

@@ -280,7 +280,7 @@ def moment_spectrum(
         window=window,
         devices=resolve_devices(devices),
     )
-    sch, law = resolve(scheme, cfg.noise, float(gamma))
+    sch, law = resolve(scheme, cfg.method.noise, float(gamma))
     point = tuple(pts.labels[0].values())
     exact = (lambda: analytic_spectrum(point, ps)) if analytic else None  # type: ignore[arg-type]
     return spectrum_of(ps, pts, cfg, sch, law, progress, exact, started)
@@ -316,11 +316,11 @@ def spectrum_of(
         lyapunov=float(lyap.rate),
         lyapunov_ci95=lyap.ci95,
         params=dict(pts.labels[0]),
-        paths=cfg.paths,
+        paths=cfg.sampling.paths,
         paths_per_p=tuple(paths_of),
-        t_end=cfg.t_end,
-        dt=cfg.dt,
-        seed=cfg.seed,
+        t_end=cfg.grid.t_end,
+        dt=cfg.grid.dt,
+        seed=cfg.sampling.seed,
         runtime_s=time.perf_counter() - started,
         estimates=tuple(ests),
         lyapunov_estimate=lyap,
@@ -360,21 +360,21 @@ def spectrum_estimates(
 ) -> tuple[list[GrowthRateEstimate], list[str], list[str], list[int], GrowthRateEstimate]:
     """Each ``Lambda(p)`` (plain from one run of ``log sum Q^(p/2)``, or the cloning groups
     where the weights are carried by a few paths), and the almost-sure exponent."""
-    meter = Meter()
+    meter, times, window = Meter(), cfg.grid.times, cfg.method.window
     powers = tuple(0.5 * q for q in ps) + tuple(q for q in ps)
-    acc = PowerSums(cfg, pts.log_q0(cfg.x0), powers)
+    acc = PowerSums(cfg, pts.log_q0(cfg.sampling.x0), powers)
     stats, counts = run_chunks(acc, pts, cfg, sch, law, meter, progress=progress)
-    end = int(np.nonzero(window_mask(cfg.times, cfg.window))[0][-1])
+    end = int(np.nonzero(window_mask(times, window))[0][-1])
     freqs = harmonics(float(pts.Omega[0]), float(pts.gamma[0]))
     k = len(ps)
     ests, kinds, reasons, paths_of = [], [], [], []
     for j, q in enumerate(ps):
         tot = np.logaddexp.reduce(stats[0, :, end, [j, k + j]], axis=1)
-        diag = TailDiagnostics(float(np.exp(2 * tot[0] - tot[1])), 0.0, cfg.paths)
-        use, why = choose_estimator(cfg.estimator, diag, cfg)
+        diag = TailDiagnostics(float(np.exp(2 * tot[0] - tot[1])), 0.0, cfg.sampling.paths)
+        use, why = choose_estimator(cfg.method.estimator, diag, cfg)
         if q != 0.0 and use:
-            used = cloning_paths(cfg.paths, q)
-            sub = cfg.replace(paths=used)
+            used = cloning_paths(cfg.sampling.paths, q)
+            sub = cfg.replace(sampling=cfg.sampling.replace(paths=used))
             est = (
                 CloningRun(sub, pts, power=0.5 * q).run(pts, sch, law, meter, progress)[0].estimate
             )
@@ -382,14 +382,12 @@ def spectrum_estimates(
             kinds.append("robust")
             reasons.append(why if why == "requested" else f"weights Q^(p/2): {why}")
         else:
-            est = plain_estimate(
-                cfg.times, stats[0, :, :, j], counts, cfg.window, freqs, floquet=q == 2.0
-            )
-            paths_of.append(cfg.paths)
+            est = plain_estimate(times, stats[0, :, :, j], counts, window, freqs, floquet=q == 2.0)
+            paths_of.append(cfg.sampling.paths)
             kinds.append("plain")
-            reasons.append(why if cfg.estimator != "robust" else needs_robust(diag)[1])
+            reasons.append(why if cfg.method.estimator != "robust" else needs_robust(diag)[1])
         ests.append(est)
-    lyap = lyapunov_estimate(cfg.times, stats[0, :, :, 2 * k], counts, cfg.window)
+    lyap = lyapunov_estimate(times, stats[0, :, :, 2 * k], counts, window)
     return ests, kinds, reasons, paths_of, lyap
 
 
@@ -417,10 +415,12 @@ def lyapunov_batch(
     out: list[Any] = [None] * len(pts)
     meter = Meter()
     with jax.enable_x64(True):
-        for (sch, law), idx in variants(pts, cfg, "default").items():
+        for (sch, law), idx in variants(pts, cfg).items():
             sub = pts.take(idx)
-            acc = PowerSums(cfg, sub.log_q0(cfg.x0), ())
+            acc = PowerSums(cfg, sub.log_q0(cfg.sampling.x0), ())
             stats, counts = run_chunks(acc, sub, cfg, sch, law, meter, progress=progress)
             for j, k in enumerate(idx):
-                out[k] = lyapunov_estimate(cfg.times, stats[j, :, :, 0], counts, cfg.window)
+                out[k] = lyapunov_estimate(
+                    cfg.grid.times, stats[j, :, :, 0], counts, cfg.method.window
+                )
     return out

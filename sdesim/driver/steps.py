@@ -87,12 +87,11 @@ def _recursion_parts(
     n = 2 if points.structure is None else points.structure.n
     first, back = _distinct(points)  # replications of one point share its recursion
     sub = points.take(first)
-    rates = [
-        recursion_rates(sch, law, sub.params, n, f * cfg.dt, RECURSION_MODES) for f in HALVINGS
-    ]
+    dt = cfg.grid.dt
+    rates = [recursion_rates(sch, law, sub.params, n, f * dt, RECURSION_MODES) for f in HALVINGS]
     bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
-        f"Richardson on the scheme's exact discrete rates at dt = {cfg.dt:g}, dt/2 and dt/4 "
+        f"Richardson on the scheme's exact discrete rates at dt = {dt:g}, dt/2 and dt/4 "
         f"(weak order {sch.weak_order:g}; its own second-moment recursion, no sampling)"
     )
     return tuple(StepPart(float(b), how) for b in bias)
@@ -117,19 +116,22 @@ def _distinct(points: Points) -> tuple[list[int], np.ndarray]:
 def _halving_parts(
     points: Points, cfg: EnsembleConfig, sch: Scheme, law: Noise | None, meter: Meter
 ) -> tuple[StepPart, ...]:
-    small = cfg.replace(paths=min(cfg.paths, BIAS_PATHS), estimator="plain")
+    paths = min(cfg.sampling.paths, BIAS_PATHS)
+    small = cfg.replace(
+        sampling=cfg.sampling.replace(paths=paths), method=cfg.method.replace(estimator="plain")
+    )
     first, back = _distinct(points)
     points, rates = points.take(first), []
     for f in HALVINGS:
         # each level's own estimate (the Floquet form's exponent where it holds): a linear
         # slope would carry the window's oscillation, whose frequencies move with the step
-        level = small.replace(dt=f * cfg.dt, steps_per_save=round(cfg.steps_per_save / f))
+        level = small.replace(grid=cfg.grid.finer(f))
         found = PlainRun(level, points).run(points, sch, law, meter, False)
         rates.append([x.estimate.rate for x in found])
     bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
-        f"step halving at gamma = 0: {small.paths}-path runs on the same phases at "
-        f"dt = {cfg.dt:g}, dt/2 and dt/4, Richardson at weak order {sch.weak_order:g}"
+        f"step halving at gamma = 0: {paths}-path runs on the same phases at "
+        f"dt = {cfg.grid.dt:g}, dt/2 and dt/4, Richardson at weak order {sch.weak_order:g}"
     )
     return tuple(StepPart(float(b), how) for b in bias)
 

@@ -16,8 +16,12 @@ import numpy as np
 
 from analytic._validate import ParameterError, check_real
 from analytic.systems import LinearSystem
-from sdesim.driver.api import ENSEMBLE, forwarded, run_ensemble
+from sdesim.driver.api import run_points
+from sdesim.driver.config import make_config
+from sdesim.driver.mesh import resolve_devices
+from sdesim.driver.points import Points
 from sdesim.driver.results import SimulationResult
+from sdesim.driver.sequential import make_rules
 from sdesim.systems.points import ensemble_points, run_form
 from sdesim.systems.scheme import check_system_scheme
 
@@ -79,8 +83,21 @@ def simulate_systems(
     check_system_scheme(scheme)
     pts = ensemble_points(systems, seed, form)
     items = [systems] if isinstance(systems, LinearSystem) else list(systems)
-    x0 = initial_state(x0, items[0].n)
-    out = run_ensemble(pts, x0, **forwarded(locals(), ENSEMBLE))
+    cfg = make_config(
+        pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
+        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
+        x0=initial_state(x0, items[0].n), window=window, devices=resolve_devices(devices),
+    )  # fmt: skip
+    rules = make_rules(
+        len(pts), cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds
+    )
+    return _named(items, pts, run_points(pts, cfg, rules, progress=progress))
+
+
+def _named(
+    items: Sequence[LinearSystem], pts: Points, out: tuple[SimulationResult, ...]
+) -> tuple[SimulationResult, ...]:
+    """The results with their systems' names, dimensions, parameters and step's form."""
     solvers = run_form(pts)
     return tuple(
         dataclasses.replace(r, system={**s.as_dict(), "form": solvers})
@@ -146,6 +163,14 @@ def simulate_system(
     >>> r.variant, r.system["dimension"], r.ci95[0] < r.growth_rate < r.ci95[1]
     ('strang-3pt', 2, True)
     """
-    names = (*ENSEMBLE, "seed", "x0", "form")
-    (res,) = simulate_systems([check_system(system)], **forwarded(locals(), names))
+    items = [check_system(system)]
+    check_system_scheme(scheme)
+    pts = ensemble_points(items, seed, form)
+    cfg = make_config(
+        pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
+        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
+        x0=initial_state(x0, system.n), window=window, devices=resolve_devices(devices),
+    )  # fmt: skip
+    rules = make_rules(1, cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds)
+    (res,) = _named(items, pts, run_points(pts, cfg, rules, progress=progress))
     return res

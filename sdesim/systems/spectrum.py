@@ -93,6 +93,6 @@ def system_spectrum(
         window=window,
         devices=resolve_devices(devices),
     )
-    sch, law = pts.structure.resolve(scheme, cfg.noise, float(system.gamma))
+    sch, law = pts.structure.resolve(scheme, cfg.method.noise, float(system.gamma))
     exact = (lambda: system_analytic_spectrum(system, ps)) if analytic else None
     return spectrum_of(ps, pts, cfg, sch, law, progress, exact, started, system.as_dict())

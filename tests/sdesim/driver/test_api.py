@@ -227,7 +227,8 @@ def test_euler_ensemble_bias_is_omega_squared_h_against_the_hierarchy():
 def test_result_carries_its_settings_and_the_variant_that_ran():
     pts = [(ETA, 0.5, 0.1, 1.0, 0.5), (ETA, 0.5, 0.1, 1.0, 0.0)]
     a, b = simulate_batch(pts, paths=64, estimator="plain", seed=4, **QUICK)
-    assert a.config is b.config and a.config.paths == 64 and a.paths == 64 and a.seed == 4
+    assert a.config is b.config and a.config.sampling.paths == 64 and a.paths == 64
+    assert a.seed == 4
     assert (a.scheme, a.variant, a.noise) == ("default", "strang-3pt", "three-point")
     assert (b.scheme, b.variant, b.noise) == ("default", "yoshida4", "none")
     assert a.path_steps > 0 and a.runtime_s > a.compile_s >= 0.0

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from analytic._validate import ParameterError
+from sdesim import schemes
 from sdesim.driver import EnsembleConfig, make_config
 from sdesim.driver.config import MAX_PATH_STEPS, planned_bytes
 from sdesim.driver.points import check_points, eq8_points
+from sdesim.driver.programs import ProgramSpec
 
 POINT = eq8_points(np.array([[0.005, 0.5, 0.1, 1.0, 0.5]]))
 KW = dict(
@@ -33,13 +35,35 @@ KW = dict(
 def test_config_is_frozen_and_realises_the_grid():
     cfg = make_config(POINT, **{**KW, "t_end": 10.3, "save_every": 0.52})
     assert isinstance(cfg, EnsembleConfig)
-    assert cfg.steps_per_save == 10 and cfg.save_every == pytest.approx(0.5)
-    assert cfg.n_save == 21 and cfg.t_end == pytest.approx(10.5)
-    assert cfg.times.shape == (22,) and cfg.steps == 210
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        cfg.paths = 3  # type: ignore[misc]
+    g = cfg.grid
+    assert g.steps_per_save == 10 and g.save_every == pytest.approx(0.5)
+    assert g.n_save == 21 and g.t_end == pytest.approx(10.5)
+    assert g.times.shape == (22,) and g.steps == 210
+    for record, name in ((cfg, "grid"), (g, "dt"), (cfg.sampling, "paths"), (cfg.method, "noise")):
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(record, name, 3)
     d = cfg.as_dict()
     assert d["devices"] == 0 and d["t_end"] == pytest.approx(10.5) and d["scheme"] == "default"
+
+
+def test_the_records_derive_their_grids_and_keep_what_was_asked():
+    cfg = make_config(POINT, **{**KW, "t_end": 10.3, "save_every": 0.52})
+    g = cfg.grid
+    half = g.finer(0.5)  # the dt halving of a run to a precision: the same save grid
+    assert (half.dt, half.steps_per_save, half.n_save) == (0.025, 20, 21)
+    assert half.save_every == g.save_every and g.longer().t_end == 2 * g.t_end
+    sch = schemes.strang  # a Scheme itself is kept, and named by its variant
+    m = make_config(POINT, **{**KW, "scheme": sch, "noise": "gaussian"}).method
+    assert m.scheme is sch and m.scheme_name == "strang"
+    # the chunk program holds the grid itself: no second copy of the step
+    names = {f.name for f in dataclasses.fields(ProgramSpec)}
+    assert "grid" in names and not names & {"dt", "steps_per_save", "n_save"}
+
+
+def test_a_coarse_step_is_named_before_the_save_interval_it_exceeds():
+    # dt = 2 > save_every = 1 (the default) too: the step's own limit is the message
+    with pytest.raises(ParameterError, match="dt = 2 is too coarse to resolve"):
+        make_config(POINT, **{**KW, "dt": 2.0})
 
 
 @pytest.mark.parametrize(
