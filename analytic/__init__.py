@@ -81,6 +81,7 @@ from analytic.systems import (
     expected_Q,
     make_family,
     mathieu,
+    mathieu_family,
     mathieu_form,
     read_family,
 )
@@ -100,6 +101,7 @@ __all__ = [
     "make_family",
     "MathieuForm",
     "mathieu",
+    "mathieu_family",
     "mathieu_form",
     "moment_exponent",
     "read_family",

@@ -75,4 +75,4 @@ def estimate(sums: np.ndarray, paths: int, save_every: float = 1.0) -> tuple[flo
     counts[: paths % BATCHES] += 1
     with np.errstate(divide="ignore", invalid="ignore"):
         est = plain_estimate(times, np.log(sums), counts, None, harmonics(PT[3], PT[4]))
-    return float(est.rate), float(est.half_width)
+    return float(est.growth_rate), float(est.half_width)

@@ -1,7 +1,7 @@
 """Issue 20's speed targets, measured in one run (2 CPU devices, float64, h = 0.05):
 
 - the built-in default at 16384 paths: >= 3e8 path-steps/s;
-- eq. (8) through the general-system path (``sdesim.simulate_system`` on
+- eq. (8) through the general-system path (``sdesim.simulate`` on
   ``analytic.mathieu``) within 3x of the built-in default's path-steps/s, same run;
 - the four-state example (``sdesim/examples/systems/*.toml`` with n = 4): >= 2e7 path-steps/s;
 - the general hierarchy for n = 4 at truncation 20 (``analytic.growth_rate``):
@@ -56,7 +56,7 @@ PLACES = {
     "mathieu": ("analytic", "analytic.systems"),
     "read_family": ("analytic", "analytic.systems"),
     "growth_rate": ("analytic",),
-    "simulate_system": ("sdesim", "sdesim.systems"),
+    "simulate": ("sdesim",),
 }
 
 
@@ -92,10 +92,10 @@ def builtin(paths: int, t_end: int) -> tuple[dict, float]:
 
 
 def _general_call(system: Any, paths: int, t_end: int):
-    simulate_system = _api("simulate_system")
+    simulate = _api("simulate")
     # the plain estimator, as the built-in row's: the same work (auto might add a cloning run);
     # form "general": the general split step even for eq. (8), which auto would run on its own
-    return lambda: simulate_system(
+    return lambda: simulate(
         system,
         paths=paths,
         t_end=float(t_end),
@@ -111,8 +111,8 @@ def mathieu(paths: int, t_end: int, builtin_speed: float) -> dict:
     """Eq. (8) through the general path, over the built-in default's path-steps/s."""
     name = "eq. (8) through the general path / built-in default"
     make = _api("mathieu")
-    if make is None or _api("simulate_system") is None:
-        note = _absent("mathieu", "simulate_system")
+    if make is None or _api("simulate") is None:
+        note = _absent("mathieu", "simulate")
         return _row(name, 1 / 3, "ratio", status="skipped", note=note)
     try:
         speed, r = _speed(_general_call(make(*PT), paths, t_end), paths, t_end)
@@ -143,8 +143,8 @@ def four_state() -> tuple[Any, str]:
 
 def four_state_speed(system: Any, where: str, paths: int, t_end: int) -> dict:
     name = "four-state example, path-steps/s"
-    if system is None or _api("simulate_system") is None:
-        why = where if system is None else _absent("simulate_system")
+    if system is None or _api("simulate") is None:
+        why = where if system is None else _absent("simulate")
         return _row(name, 2e7, "path-steps/s", status="skipped", note=why)
     try:
         speed, _ = _speed(_general_call(system, paths, t_end), paths, t_end)

@@ -3,10 +3,11 @@ eq. (8) first among them, and the tools built on them.
 
 The user's API is re-exported here (``__all__``):
 
-* ensembles: :func:`simulate` and :func:`simulate_batch` (eq. 8), :func:`simulate_system` and
-  :func:`simulate_systems` (any linear system, :mod:`analytic.systems`), :func:`forced_response`
-  (eq. 6); results :class:`SimulationResult`, :class:`ForcedResponse`;
-* moment Lyapunov exponents: :func:`moment_spectrum`, :func:`system_spectrum`;
+* ensembles: :func:`simulate` and :func:`simulate_batch` (any linear system,
+  :mod:`analytic.systems`, or eq. 8 spelled with its five numbers: eq. 8's form runs on eq.
+  8's own step), :func:`forced_response` (eq. 6); results :class:`SimulationResult`,
+  :class:`ForcedResponse`;
+* moment Lyapunov exponents: :func:`moment_spectrum` (a system or eq. 8's point);
 * a scheme's exact discrete rate: :func:`scheme_growth_rate`, :func:`system_scheme_growth_rate`;
 * the cross-check against the analytic half: :func:`validate`;
 * a real bridge: :func:`assess_bridge` (:class:`BridgeReport`), the synchrony model
@@ -48,8 +49,7 @@ from sdesim.driver import (
 from sdesim.driver.spectrum import SpectrumResult, moment_spectrum
 from sdesim.estimators import GrowthRateEstimate
 from sdesim.model import lateral_displacement_mm
-from sdesim.runs import load_run, plot_run, save_run
-from sdesim.systems import simulate_system, simulate_systems, system_spectrum
+from sdesim.saved import load_run, plot_run, save_run
 from sdesim.validate import DEFAULT_POINTS, PointCheck, Validation, validate
 
 __all__ = [
@@ -83,9 +83,6 @@ __all__ = [
     "simulate",
     "simulate_batch",
     "simulate_crowd",
-    "simulate_system",
-    "simulate_systems",
     "system_scheme_growth_rate",
-    "system_spectrum",
     "validate",
 ]

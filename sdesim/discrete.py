@@ -275,7 +275,7 @@ def system_scheme_growth_rate(
     ----------
     system : an :class:`analytic.LinearSystem`.
     dt : the time step.
-    scheme, noise : as for :func:`sdesim.simulate_system`.
+    scheme, noise : as for :func:`sdesim.simulate` of a system.
     modes : truncation ``K`` of the Fourier modes, ``|k| <= K``.
     form : ``'auto'``: where the system runs on eq. (8)'s own step
         (:func:`sdesim.systems.points.step_form`), that step's rate

@@ -128,8 +128,8 @@ class GrowthRateEstimate:
 
     Attributes
     ----------
-    rate : estimate of ``Lambda`` [1/time].
-    ci95 : ``(low, high)``, ``rate -+ budget.total``.
+    growth_rate : estimate of ``Lambda`` [1/time].
+    ci95 : ``(low, high)``, ``growth_rate -+ budget.total``.
     stderr : standard error.
     method : ``'plain'`` (jackknife over batches) or ``'robust'`` (cloning, over replicas).
     groups : number of batches or replicas that enter the interval.
@@ -144,7 +144,7 @@ class GrowthRateEstimate:
         (:func:`sdesim.driver.sequential.precision_estimate`), and with it that look's dof.
     """
 
-    rate: float
+    growth_rate: float
     ci95: tuple[float, float]
     stderr: float
     method: str
@@ -171,7 +171,11 @@ class GrowthRateEstimate:
     def with_budget(self, budget: ErrorBudget) -> GrowthRateEstimate:
         """This estimate with ``budget``, its interval the rate -+ the budget's total."""
         half = budget.total
-        return replace(self, budget=budget, ci95=(float(self.rate - half), float(self.rate + half)))
+        return replace(
+            self,
+            budget=budget,
+            ci95=(float(self.growth_rate - half), float(self.growth_rate + half)),
+        )
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ model for each lateral mode, and assess it.
 * :mod:`~analytic.bridge.sources` -- where each input comes from, and what is unsourced;
 * :mod:`~analytic.bridge.site` -- :class:`Bridge`, one lateral mode in physical units;
 * :mod:`~analytic.bridge.modes` -- one mode's section model from the file's tables;
-* :mod:`~analytic.bridge.runs` -- the ``[synchrony]`` and ``[response]`` inputs;
+* :mod:`~analytic.bridge.run_inputs` -- the ``[synchrony]`` and ``[response]`` inputs;
 * :mod:`~analytic.bridge.section` -- the paper's model alone: verdicts, critical crowds per
   gamma, the danger map;
 * :mod:`~analytic.bridge.crowd` -- the walkers' own damping and the combined critical crowd;
@@ -40,7 +40,7 @@ from analytic.bridge.reader import (
     read_modes,
     read_toml_table,
 )
-from analytic.bridge.runs import SYNC_MM, ResponseInputs, SynchronyInputs
+from analytic.bridge.run_inputs import SYNC_MM, ResponseInputs, SynchronyInputs
 from analytic.bridge.section import Assessment, DangerMap, GammaVerdict, assess, danger_map
 from analytic.bridge.shape import SINE_FORCE_SHARE, SINE_PARTICIPATION
 from analytic.bridge.site import DEFAULT_GAMMAS, STEP_BAND_HZ, Bridge

@@ -42,7 +42,7 @@ from analytic._validate import ParameterError, check_int, check_positive, check_
 from analytic.bridge.comfort import COMFORT_CLASSES
 from analytic.bridge.macdonald_crowd import crowd_coefficients
 from analytic.bridge.reader import BridgeFile
-from analytic.bridge.runs import SynchronyLaw
+from analytic.bridge.run_inputs import SynchronyLaw
 from analytic.bridge.site import Bridge
 from analytic.bridge.sources import SourceLog, Table, source_texts
 
@@ -105,7 +105,7 @@ def clopper_pearson(k: int, n: int, confidence: float = 0.95) -> tuple[float, fl
 class FragilityInputs(SynchronyLaw):
     """The ``[fragility]`` table and the synchrony law the fragility runs use.
 
-    The :class:`~analytic.bridge.runs.SynchronyLaw` (``mean_rad_s`` None: centred on the mode)
+    The :class:`~analytic.bridge.run_inputs.SynchronyLaw` (``mean_rad_s`` None: centred on the mode)
     is the ``[synchrony]`` table's where the file has one.  ``pedestrians`` None: the default
     grid (:func:`sdesim.bridge.fragility.default_grid`); ``k_sd_n_s_m`` the spread of Arup's k
     between walkers.  ``sources`` the source of each input this adds to the file's.

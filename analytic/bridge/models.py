@@ -42,7 +42,7 @@ from analytic.bridge.crowd import (
     combined_critical_pedestrians,
 )
 from analytic.bridge.macdonald_crowd import MacdonaldMode, macdonald_critical_pedestrians
-from analytic.bridge.runs import SynchronyInputs, SynchronyLaw
+from analytic.bridge.run_inputs import SynchronyInputs, SynchronyLaw
 from analytic.bridge.site import Bridge
 
 __all__ = [

@@ -14,7 +14,12 @@ from typing import Any
 from analytic._toml import load_toml
 from analytic._validate import ParameterError
 from analytic.bridge.modes import mode_bridge
-from analytic.bridge.runs import ResponseInputs, SynchronyInputs, read_response, read_synchrony
+from analytic.bridge.run_inputs import (
+    ResponseInputs,
+    SynchronyInputs,
+    read_response,
+    read_synchrony,
+)
 from analytic.bridge.site import Bridge
 from analytic.bridge.sources import (
     SourceLog,

@@ -28,7 +28,7 @@ from analytic._validate import ParameterError, check_real
 from analytic.bridge.models import MODELS, critical_pedestrians_by_model
 from analytic.bridge.modes import mode_bridge
 from analytic.bridge.reader import BridgeFile
-from analytic.bridge.runs import SynchronyInputs, read_synchrony
+from analytic.bridge.run_inputs import SynchronyInputs, read_synchrony
 from analytic.bridge.site import Bridge
 from analytic.bridge.sources import SourceLog, Table, source_texts
 

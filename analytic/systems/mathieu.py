@@ -20,9 +20,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from analytic._validate import ParameterError, check_choice, check_coefficients
+from analytic.systems.family import SystemFamily, make_family
 from analytic.systems.system import Harmonic, LinearSystem
 
-__all__ = ["MATHIEU_S", "FORMS", "MathieuForm", "mathieu", "mathieu_form", "solver_form"]
+__all__ = [
+    "FORMS",
+    "MATHIEU_S",
+    "MathieuForm",
+    "mathieu",
+    "mathieu_family",
+    "mathieu_form",
+    "solver_form",
+]
 
 #: Q = th^2 + th th' + th'^2, the paper's quadratic form for eq. (8).
 MATHIEU_S = ((1.0, 0.5), (0.5, 1.0))
@@ -94,6 +103,33 @@ def mathieu(
         S=np.array(MATHIEU_S),
         name=name,
         parameters=dict(zip(_NAMES, (e, w, bb, big, g), strict=True)),
+    )
+
+
+def mathieu_family(
+    eta: float = 0.005,
+    omega: float = 0.5,
+    b: float = 0.1,
+    Omega: float = 1.0,
+    gamma: float = 0.5,
+) -> SystemFamily:
+    """Eq. (8) over its five names (``eta, omega, b, Omega, gamma``, defaults as given): the
+    family whose ``system(**values)`` is :func:`mathieu` at those values, and whose (omega, b)
+    plane the charts hand to eq. (8)'s own chart solvers.
+
+    Examples
+    --------
+    >>> f = mathieu_family()
+    >>> f.system(b=0.2) == mathieu(b=0.2), f.parameter_names
+    (True, ('Omega', 'gamma', 'eta', 'omega', 'b'))
+    """
+    e, w, bb, big, g = (float(x) for x in check_coefficients(eta, omega, b, Omega, gamma))
+    return make_family(
+        "damped Mathieu oscillator",
+        {"Omega": big, "gamma": g, "eta": e, "omega": w, "b": bb},
+        [["0", "1"], ["-omega * omega", "-eta"]],
+        [{"k": 1, "cos": [["0", "0"], ["-omega * omega * b", "0"]]}],
+        [list(row) for row in MATHIEU_S],
     )
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from analytic._validate import ParameterError, check_int, check_positive
 from analytic.bridge.comfort import COMFORT_CLASSES
-from analytic.bridge.runs import SYNC_MM
+from analytic.bridge.run_inputs import SYNC_MM
 from sdesim.driver import forced_response
 from sdesim.model import lateral_displacement_mm
 

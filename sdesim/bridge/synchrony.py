@@ -10,7 +10,7 @@ with X = A sin(Psi), X' = A Omega_0 cos(Psi), Omega_0 = sqrt(K / M), the walkers
 frequencies Omega_i drawn from a normal law (mean ``mean_rad_s``, standard deviation
 ``sigma_rad_s``), and, as an option, a Wiener phase noise per walker (the paper's gamma W(t), one
 per walker).  G, C, alpha, the walkers' law and gamma are the synchrony law
-(:class:`analytic.bridge.runs.SynchronyLaw`, a bridge file's ``[synchrony]`` table); M, B and K
+(:class:`analytic.bridge.run_inputs.SynchronyLaw`, a bridge file's ``[synchrony]`` table); M, B and K
 the mode.  The incoherent crowd loses stability at the closed-form crowd
 (:func:`critical_pedestrians_theory`; derived in docs/bridge.md by linearising the walkers'
 density about the incoherent state)
@@ -29,7 +29,7 @@ from typing import Any
 
 from analytic._validate import ParameterError, check_positive, check_real
 from analytic.bridge import Bridge, SynchronyInputs
-from analytic.bridge.runs import SynchronyLaw
+from analytic.bridge.run_inputs import SynchronyLaw
 
 __all__ = [
     "SynchronyModel",
@@ -41,7 +41,7 @@ __all__ = [
 class SynchronyModel(SynchronyLaw):
     """Eq. (1)'s parameters, SI units: the synchrony law on one lateral mode.
 
-    The law's fields are :class:`~analytic.bridge.runs.SynchronyLaw`'s (``G_n``, ``C_per_m_s``,
+    The law's fields are :class:`~analytic.bridge.run_inputs.SynchronyLaw`'s (``G_n``, ``C_per_m_s``,
     ``alpha_rad``, ``sigma_rad_s``, ``mean_rad_s``, ``gamma``; ``mean_rad_s`` None: the walkers
     centred on the mode's Omega_0, the case of eq. 2); the mode's are added after them.
 

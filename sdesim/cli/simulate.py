@@ -71,7 +71,7 @@ def simulate(a: argparse.Namespace) -> Printed:
 
 def _simulate_system(a: argparse.Namespace, kw: dict[str, Any]) -> Printed:
     from analytic import growth_rate
-    from sdesim.systems import simulate_system
+    from sdesim import simulate
 
     if a.forced:
         raise ParameterError(
@@ -79,12 +79,12 @@ def _simulate_system(a: argparse.Namespace, kw: dict[str, Any]) -> Printed:
         )
     system = a.family.system()
     ref = growth_rate(system)  # checked before the ensemble runs
-    return _printed(a, simulate_system(system, **kw), ref)
+    return _printed(a, simulate(system, **kw), ref)
 
 
 def _printed(a: argparse.Namespace, r: Any, ref: Any) -> Printed:
     """The run's result with the analytic rate beside it, and the files asked for."""
-    from sdesim.runs import plot_run, save_run
+    from sdesim.saved import plot_run, save_run
 
     analytic = {k: ref.as_dict()[k] for k in ("growth_rate", "method", "converged")}
     after: dict[str, Any] = {"analytic": analytic}
@@ -105,7 +105,7 @@ def add_show(sub: Any) -> None:
 
 
 def show(a: argparse.Namespace) -> Printed:
-    from sdesim.runs import load_run, plot_run
+    from sdesim.saved import load_run, plot_run
 
     try:
         run = load_run(a.file)

@@ -37,7 +37,6 @@ def add_spectrum(sub: Any) -> None:
 def spectrum(a: argparse.Namespace) -> Printed:
     from sdesim.driver.spectrum import DEFAULT_P, moment_spectrum
     from sdesim.plots import plot_spectrum
-    from sdesim.systems import system_spectrum
 
     kw: dict[str, Any] = dict(
         p=DEFAULT_P if a.p is None else a.p,
@@ -49,7 +48,7 @@ def spectrum(a: argparse.Namespace) -> Printed:
         progress=not (a.quiet or a.json),
     )
     if a.family is not None:
-        r = system_spectrum(a.family.system(), **kw)
+        r = moment_spectrum(a.family.system(), **kw)
     else:
         r = moment_spectrum(a.eta, a.omega, a.b, a.Omega, a.gamma, **kw)
     after = {"plot": str(plot_spectrum(r, a.plot))} if a.plot else {}

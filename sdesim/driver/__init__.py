@@ -15,15 +15,16 @@ One idea a module:
 - :mod:`~sdesim.driver.looks`: the look loop between a run and its rules;
 - :mod:`~sdesim.driver.estimate`: each point's rate with the estimator asked for;
 - :mod:`~sdesim.driver.results`: :class:`SimulationResult` and :class:`ForcedResponse`;
-- :mod:`~sdesim.driver.api`: :func:`simulate`, :func:`simulate_batch`,
-  :func:`forced_response`;
+- :mod:`~sdesim.driver.api`: :func:`simulate`, :func:`simulate_batch` (eq. 8's points or any
+  linear systems; :mod:`~sdesim.driver.subject` reads which and picks the step);
+- :mod:`~sdesim.driver.forced`: :func:`forced_response`, eq. (6);
 - :mod:`~sdesim.driver.spectrum`: the moment Lyapunov function and the almost-sure exponent.
 
 The schemes' steps live in :mod:`sdesim.schemes`, the noise in :mod:`sdesim.noise`, the
 estimators in :mod:`sdesim.estimators` and the equation itself in :mod:`sdesim.model`.
 """
 
-from sdesim.driver.api import forced_response, simulate, simulate_batch
+from sdesim.driver.api import simulate, simulate_batch
 from sdesim.driver.config import (
     MAX_PATH_STEPS,
     MAX_PHASE_STEP,
@@ -33,6 +34,7 @@ from sdesim.driver.config import (
     TimeGrid,
     make_config,
 )
+from sdesim.driver.forced import forced_response
 from sdesim.driver.mesh import clear_cache
 from sdesim.driver.points import PARAM_NAMES, Points, eq8_points
 from sdesim.driver.results import ForcedResponse, SimulationOverflowError, SimulationResult

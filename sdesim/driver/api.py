@@ -28,21 +28,22 @@ from typing import Any
 
 import jax
 
-from analytic._validate import ParameterError, check_positive, check_real
+from analytic._validate import ParameterError, check_real
 from sdesim.driver.config import EnsembleConfig, check_feasible, make_config
 from sdesim.driver.estimate import PointEstimate, estimate_points
 from sdesim.driver.looks import LookLoop
 from sdesim.driver.loops import Meter, SquareSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
-from sdesim.driver.points import Points, eq8_points
+from sdesim.driver.points import Points
 from sdesim.driver.results import ForcedResponse, SimulationResult, forced, stable
 from sdesim.driver.runs import variants
 from sdesim.driver.sequential import StoppingRule, make_rules
 from sdesim.driver.steps import StepPart, step_parts
+from sdesim.driver.subject import one_subject, subject_of
 from sdesim.noise import Noise
-from sdesim.schemes import Scheme, resolve
+from sdesim.schemes import Scheme
 
-__all__ = ["simulate", "simulate_batch", "forced_response", "run_points"]
+__all__ = ["simulate", "simulate_batch", "run_points"]
 
 
 #: How many times a point whose window's transient holds its target or its verdict (stopped
@@ -175,7 +176,7 @@ def _result(
         cfg = cfg.replace(sampling=s.replace(paths=look.paths or s.paths, seed=seed))
     est = r.estimate
     return SimulationResult(
-        growth_rate=est.rate,
+        growth_rate=est.growth_rate,
         ci95=est.ci95,
         stable=stable(est.ci95),
         estimator=r.estimator,
@@ -210,13 +211,6 @@ def _forcing(forced: bool, eps3: Any) -> float | None:
     return float(check_real("eps3", eps3))
 
 
-def _initial_state(theta0: Any, dtheta0: Any) -> tuple[float, float]:
-    x0 = (float(check_real("theta0", theta0)), float(check_real("dtheta0", dtheta0)))
-    if x0 == (0.0, 0.0):
-        raise ParameterError("(theta0, dtheta0) = (0, 0): the zero solution has no growth rate")
-    return x0
-
-
 def simulate_batch(
     points: Any,
     *,
@@ -235,48 +229,51 @@ def simulate_batch(
     window: tuple[float, float] | None = None,
     chunk: int = 8192,
     replicas: int | None = None,
-    theta0: float = 1.0,
-    dtheta0: float = 0.0,
+    x0: Any = None,
     devices: Any = None,
     target_halfwidth: Any = None,
     decide: bool = False,
     max_paths: int | None = None,
     max_seconds: float | None = None,
+    form: str = "auto",
 ) -> tuple[SimulationResult, ...]:
-    """Growth rate of ``E[Q]`` for many parameter points of eq. (8), one program per variant.
+    """Growth rate of ``E[Q]`` for many systems of one dimension, or many points of eq. (8),
+    one program per variant.
 
-    All points share the step, the grid and the random paths (path ``i`` sees the same noise at
-    every point: common random numbers), unless ``seed`` gives one seed a point. See
-    :func:`simulate` for the parameters; ``points`` is a sequence of ``(eta, omega, b, Omega,
-    gamma)`` tuples, an array of shape ``(n, 5)``, or a sequence of mappings with those keys.
-    Memory grows as ``n x chunk``: lower ``chunk`` for large charts. ``target_halfwidth`` may
-    also be one value (or ``None``) per point; a sequential batch grows the points that need
-    it, the others stop.
+    ``points``: a sequence of :class:`analytic.LinearSystem` (or one), or eq. (8)'s points: a
+    sequence of ``(eta, omega, b, Omega, gamma)`` tuples, an array of shape ``(n, 5)``, or a
+    sequence of mappings with those keys.  All points share the step, the grid and the random
+    paths (path ``i`` sees the same noise at every point: common random numbers), unless
+    ``seed`` gives one seed a point.  See :func:`simulate` for the parameters.  Memory grows as
+    ``n x chunk``: lower ``chunk`` for large charts. ``target_halfwidth`` may also be one value
+    (or ``None``) per point; a sequential batch grows the points that need it, the others stop.
 
     Returns
     -------
     tuple of :class:`SimulationResult`, one per point, in order.
     """
     amplitude = _forcing(forced, eps3)
-    pts = eq8_points(points, seed, 0.0 if amplitude is None else amplitude)
+    subject = subject_of(points, seed, x0, scheme=scheme, form=form, eps3=amplitude)
+    pts = subject.points
     cfg = make_config(
         pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
-        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
-        x0=_initial_state(theta0, dtheta0), window=window, devices=resolve_devices(devices),
+        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas, x0=subject.x0,
+        window=window, devices=resolve_devices(devices),
     )  # fmt: skip
     rules = make_rules(
         len(pts), cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds
     )
-    return run_points(pts, cfg, rules, progress=progress, forced_eps3=amplitude)
+    return subject.named(run_points(pts, cfg, rules, progress=progress, forced_eps3=amplitude))
 
 
 def simulate(
-    eta: float,
-    omega: float,
-    b: float,
-    Omega: float,
-    gamma: float,
+    system: Any = None,
+    omega: float | None = None,
+    b: float | None = None,
+    Omega: float | None = None,
+    gamma: float | None = None,
     *,
+    eta: float | None = None,
     paths: int = 4096,
     t_end: float = 1000.0,
     dt: float = 0.05,
@@ -292,41 +289,47 @@ def simulate(
     window: tuple[float, float] | None = None,
     chunk: int = 8192,
     replicas: int | None = None,
-    theta0: float = 1.0,
-    dtheta0: float = 0.0,
+    x0: Any = None,
     devices: Any = None,
     target_halfwidth: float | None = None,
     decide: bool = False,
     max_paths: int | None = None,
     max_seconds: float | None = None,
+    form: str = "auto",
 ) -> SimulationResult:
-    """Monte Carlo growth rate of ``E[Q]`` for eq. (8) at one parameter point.
+    """Monte Carlo growth rate of ``E[Q]`` for one linear system, or for eq. (8) at one point.
 
-    ``th'' + eta th' + omega^2 [1 + b cos(psi)] th = 0``, ``psi = Omega t + phi + gamma W(t)``,
-    ``phi ~ U[0, 2 pi]``; ``Lambda = lim (1/t) log E[Q(t)]``, ``Q = th^2 + th th' + th'^2``;
-    mean-square stable iff ``Lambda < 0``.
+    ``x' = [A0 + sum_k (A_k cos k psi + B_k sin k psi)] x``, ``psi = Omega t + phi + gamma W``,
+    ``phi ~ U[0, 2 pi]``; ``Lambda = lim (1/t) log E[Q(t)]``, ``Q = x^T S x``: mean-square
+    stable iff ``Lambda < 0`` (whatever S: every norm grows alike).  Eq. (8),
+    ``th'' + eta th' + omega^2 [1 + b cos(psi)] th = 0`` with ``Q = th^2 + th th' + th'^2``, is
+    ``simulate(mathieu(eta, omega, b, Omega, gamma))`` or, spelled with its five numbers,
+    ``simulate(eta, omega, b, Omega, gamma)``: the same run, bit for bit.
 
     Parameters
     ----------
-    eta, omega, b, Omega, gamma : parameters (model units; ``Omega`` an angular frequency).
+    system : :class:`analytic.LinearSystem`, or eq. (8)'s ``eta`` (then ``omega, b, Omega,
+        gamma`` follow; ``eta=`` also works).
     paths : number of paths, ``>= 2`` (4096).
     t_end : end time; realised as a whole number of save intervals (1000).
-    dt : time step, ``< t_end`` and ``max(omega, Omega) dt <= 0.5`` (0.05).
-    scheme : ``'default'`` (``strang-3pt`` for gamma > 0, bias < 5e-5 at dt = 0.05;
-        ``yoshida4`` at gamma = 0), or a variant: ``'strang'``, ``'strang-3pt'``,
-        ``'euler'``, ``'milstein'``, ``'yoshida4'`` (docs/schemes.md).
+    dt : time step, ``< t_end``, resolving the fastest motion: ``max(rho(A0), k_max Omega) dt
+        <= 0.5`` (eq. 8: ``max(omega, Omega) dt``) (0.05).
+    scheme : ``'default'`` (eq. 8's form: ``strang-3pt`` for gamma > 0, bias < 5e-5 at dt =
+        0.05, ``yoshida4`` at gamma = 0; another system: the split step with three-point noise,
+        :mod:`sdesim.systems.scheme`), or a variant: ``'strang'``, ``'strang-3pt'``, and for eq.
+        (8)'s spelling also ``'euler'``, ``'milstein'``, ``'yoshida4'`` (docs/schemes.md).
     noise : ``'auto'`` (the variant's own: three-point for ``default``), ``'gaussian'`` or
         ``'three-point'`` (:mod:`sdesim.noise`).
     estimator : ``'plain'`` (log of the path average, jackknife interval), ``'robust'``
-        (cloning groups, extrapolated in the population size), or ``'auto'``: plain unless its tail diagnostic
-        fails (:func:`sdesim.estimators.needs_robust`), then robust (a second run).
+        (cloning groups, extrapolated in the population size), or ``'auto'``: plain unless its
+        tail diagnostic fails (:func:`sdesim.estimators.needs_robust`), then robust.
     seed : non-negative integer; path ``i`` uses ``fold_in(key(seed), i)``.  For
         :func:`simulate_batch`, one seed a point may be given instead: the points then run
         independent paths, each point's those of a run of it alone with its seed (so
         replications of one ensemble run as one batch).
-    forced : also integrate the forced eq. (6) with amplitude ``eps3`` and return the RMS
-        response in ``result.forced`` (no renormalisation there: for stable or moderately
-        growing responses; overflow raises :class:`SimulationOverflowError`).
+    forced : eq. (8) only: also integrate the forced eq. (6) with amplitude ``eps3`` and return
+        the RMS response in ``result.forced`` (no renormalisation there; overflow raises
+        :class:`SimulationOverflowError`).
     eps3 : forcing amplitude of eq. (6), required when ``forced``.
     dtype : ``'float64'`` (default) or ``'float32'``; scoped with ``jax.enable_x64``.
     save_every : save interval (rounded to whole steps); renormalisation happens there too (1).
@@ -337,19 +340,22 @@ def simulate(
     replicas : groups of the cloning estimator, each a population of ``4 m`` paths and one of
         ``m`` (Richardson-extrapolated in ``1/M``, :func:`sdesim.estimators.cloning_estimate`);
         ``None`` (default): :func:`sdesim.estimators.population_layout`'s choice, 8 groups.
-    target_halfwidth : run to a precision: add paths (doubling, look by look) until the 95%
-        half-width is at most this (:mod:`sdesim.driver.sequential`), or a budget runs out.
-    decide : run to a verdict: stop once the sign of the rate is settled at 95% over all the
-        looks (``result.decision``).
-    max_paths : budget of a sequential run, in paths per point (64 x ``paths``).
-    max_seconds : budget of a sequential run, in wall-clock seconds (none).
-    theta0, dtheta0 : initial state (default ``th = 1, th' = 0``).
+    x0 : the initial state, n numbers (default ``(1, 0, ..., 0)``: eq. 8's ``th = 1, th' = 0``).
     devices : jax devices the paths are split over: ``None`` (default) for all of them, i.e.
         ``jax.devices()`` (every GPU; on CPU as many as ``jax_num_cpu_devices`` or
         ``XLA_FLAGS=--xla_force_host_platform_device_count=N`` made, set before jax starts;
         under ``jax.distributed``, the devices of every process), an int ``n`` for the first
         ``n``, or a sequence of ``jax.Device``. Results are bit-identical for every choice;
         under ``jax.distributed`` every process must make the same call and gets the result.
+    target_halfwidth : run to a precision: add paths (doubling, look by look) until the 95%
+        half-width is at most this (:mod:`sdesim.driver.sequential`), or a budget runs out.
+    decide : run to a verdict: stop once the sign of the rate is settled at 95% over all the
+        looks (``result.decision``).
+    max_paths : budget of a sequential run, in paths per point (64 x ``paths``).
+    max_seconds : budget of a sequential run, in wall-clock seconds (none).
+    form : ``'auto'``: eq. (8)'s rotor step where the system has eq. (8)'s form and Q
+        (:func:`sdesim.systems.points.ensemble_points`), the general split step otherwise;
+        ``'general'`` forces the general step (cross-checks).
 
     A run of more than :data:`sdesim.driver.config.MAX_PATH_STEPS` path-steps, or one whose
     save grid would not fit in memory, is refused before anything is compiled.
@@ -357,92 +363,25 @@ def simulate(
     Returns
     -------
     SimulationResult
+        For a system, ``params`` are its parameter values and ``system`` its name, dimension,
+        parameters and the step's ``form`` (``"mathieu"`` or ``"general"``).
 
     Examples
     --------
     >>> r = simulate(0.005, 0.5, 0.1, 1.0, 0.5, paths=256, t_end=100.0, progress=False)
     >>> r.estimator, r.variant, r.ci95[0] < r.growth_rate < r.ci95[1]
     ('plain', 'strang-3pt', True)
+    >>> from analytic import mathieu
+    >>> s = simulate(mathieu(0.005, 0.5, 0.1, 1.0, 0.5), paths=256, t_end=100.0, progress=False)
+    >>> s.growth_rate == r.growth_rate, s.system["form"]
+    (True, 'mathieu')
     """
-    amplitude = _forcing(forced, eps3)
-    point = [(eta, omega, b, Omega, gamma)]
-    pts = eq8_points(point, seed, 0.0 if amplitude is None else amplitude)
-    cfg = make_config(
-        pts, paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise, estimator=estimator,
-        dtype=dtype, save_every=save_every, chunk=chunk, replicas=replicas,
-        x0=_initial_state(theta0, dtheta0), window=window, devices=resolve_devices(devices),
+    subject = one_subject(system, eta, omega, b, Omega, gamma)
+    (res,) = simulate_batch(
+        [subject], paths=paths, t_end=t_end, dt=dt, scheme=scheme, noise=noise,
+        estimator=estimator, seed=seed, forced=forced, eps3=eps3, dtype=dtype,
+        save_every=save_every, progress=progress, window=window, chunk=chunk,
+        replicas=replicas, x0=x0, devices=devices, target_halfwidth=target_halfwidth,
+        decide=decide, max_paths=max_paths, max_seconds=max_seconds, form=form,
     )  # fmt: skip
-    rules = make_rules(1, cfg.sampling.paths, target_halfwidth, decide, max_paths, max_seconds)
-    (res,) = run_points(pts, cfg, rules, progress=progress, forced_eps3=amplitude)
     return res
-
-
-def forced_response(
-    eta: float,
-    omega: float,
-    b: float,
-    Omega: float,
-    gamma: float,
-    eps3: float,
-    *,
-    paths: int = 4096,
-    t_end: float = 200.0,
-    dt: float = 0.05,
-    scheme: str | Scheme = "default",
-    noise: str = "auto",
-    seed: int = 0,
-    dtype: str = "float64",
-    save_every: float = 1.0,
-    progress: bool = True,
-    chunk: int = 8192,
-    theta0: float = 0.0,
-    dtheta0: float = 0.0,
-    devices: Any = None,
-    sync_amplitude: float | None = None,
-) -> ForcedResponse:
-    """RMS response ``sqrt(E[th^2](t))`` of the forced eq. (6) over paths.
-
-    ``th'' + eta th' + omega^2 [1 + b cos(psi)] th = eps3 cos(psi)``. The equation is affine in
-    ``(th, th')``, so no renormalisation: meant for stable points or moderate growth; an
-    overflow raises :class:`SimulationOverflowError` with the time it happened. Default initial
-    state is at rest. Parameters as in :func:`simulate`.
-
-    ``sync_amplitude`` (model extension, off by default): the crowd synchronises with the deck
-    as it moves, so the phase noise falls with each path's amplitude envelope as
-    :func:`sdesim.model.synchronised_gamma` says, with ``A_sync = sync_amplitude`` [rad]: free
-    walking (``gamma``) at small amplitude, near lock-in (``gamma -> 0``) well above
-    ``A_sync``.  The law and its scale are this package's choice, not the paper's.
-
-    Examples
-    --------
-    >>> r = forced_response(0.005, 0.5, 0.1, 1.0, 0.5, 1.0, paths=64, t_end=20.0, progress=False)
-    >>> r.rms_theta.shape, bool(r.rms_theta[-1] > 0)
-    ((21,), True)
-    """
-    amplitude = float(check_real("eps3", eps3))
-    pts = eq8_points([(eta, omega, b, Omega, gamma)], seed, amplitude)
-    cfg = make_config(
-        pts,
-        paths=paths,
-        t_end=t_end,
-        dt=dt,
-        scheme=scheme,
-        noise=noise,
-        estimator="plain",
-        dtype=dtype,
-        save_every=save_every,
-        chunk=chunk,
-        replicas=2,
-        x0=(float(check_real("theta0", theta0)), float(check_real("dtheta0", dtheta0))),
-        window=None,
-        devices=resolve_devices(devices),
-        homogeneous=False,
-    )
-    sync = (
-        0.0 if sync_amplitude is None else float(check_positive("sync_amplitude", sync_amplitude))
-    )
-    sch, law = resolve(cfg.method.scheme, cfg.method.noise, float(gamma))
-    with jax.enable_x64(cfg.sampling.dtype == "float64"):
-        acc = SquareSums(cfg, 1)
-        sq = run_chunks(acc, pts, cfg, sch, law, Meter(), progress=progress, sync_amplitude=sync)
-    return forced(cfg.grid.times, sq[0], amplitude, cfg.sampling.paths)

@@ -2,7 +2,7 @@
 
 A run's points travel through the driver as one :class:`Points` record: a small named pytree of
 host arrays with the points on their leading axis (:class:`sdesim.model.Params` for eq. 8, a
-stack of linear systems for :func:`sdesim.simulate_system`), and one seed per point.  Picking a
+stack of linear systems for the general split step), and one seed per point.  Picking a
 subset of points is indexing that leading axis; the chunk programs receive the same pytree as
 device arrays; a result reads its point's coefficients back by name.  Nothing is packed into
 columns.

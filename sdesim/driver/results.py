@@ -92,7 +92,7 @@ class SimulationResult:
         ``'window'`` (the window's transient holds the target or the verdict, also after
         ``t_end`` grew: :data:`sdesim.driver.api.T_DOUBLINGS`), ``'max_paths'`` or ``'max_seconds'``. ``paths`` is then the paths it used.
     looks : looks the sequential rule took (1 for a fixed ensemble).
-    system : a linear system's run (:func:`sdesim.simulate_system`): its ``name``,
+    system : a linear system's run (:func:`sdesim.simulate` of a system): its ``name``,
         ``dimension`` and ``parameters``; ``None`` for eq. (8)'s built-in path.
     t_end_asked : where the window's transient held a sequential run (``'window'``), the
         ``t_end`` asked for, which the run doubled (``t_end`` is the time it ran); else

@@ -177,7 +177,7 @@ def decision_interval(
     part of its 95% interval."""
     q = stats.t.ppf(1.0 - alpha / (2 * looks), est.t_dof)
     half = q * est.stderr + est.systematic
-    return (est.rate - half, est.rate + half)
+    return (est.growth_rate - half, est.growth_rate + half)
 
 
 def paths_to_decide(
@@ -186,7 +186,7 @@ def paths_to_decide(
     """Paths at which the decision interval would exclude 0 if the rate stayed where it is
     (``None`` when no number of paths would: a zero rate, or a systematic part wider than it)."""
     q = stats.t.ppf(1.0 - alpha / (2 * looks), est.t_dof)
-    room = abs(est.rate) - est.systematic
+    room = abs(est.growth_rate) - est.systematic
     if room <= 0 or est.stderr <= 0:
         return None
     return paths * (q * est.stderr / room) ** 2
@@ -212,7 +212,7 @@ def stop_reason(
         lo, hi = decision_interval(est, looks, rule.alpha)
         if lo > 0 or hi < 0:
             return "decided"
-        if window > 0 and abs(est.rate) <= window + fixed:
+        if window > 0 and abs(est.growth_rate) <= window + fixed:
             return "window" if window >= fixed else "systematic"
     if rule.target_halfwidth is not None:
         if est.half_width <= rule.target_halfwidth:

@@ -24,12 +24,14 @@ import jax
 import numpy as np
 
 from analytic._validate import ParameterError, check_real
+from analytic.systems import LinearSystem
 from sdesim.driver.config import EnsembleConfig, make_config
 from sdesim.driver.loops import Meter, PowerSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.points import Points, eq8_points
 from sdesim.driver.runs import CloningRun, choose_estimator, variants
 from sdesim.driver.steps import StepPart, step_parts, with_step
+from sdesim.driver.subject import Subject, one_subject, subject_of
 from sdesim.estimators import (
     GrowthRateEstimate,
     TailDiagnostics,
@@ -40,7 +42,8 @@ from sdesim.estimators import (
     window_mask,
 )
 from sdesim.noise import Noise
-from sdesim.schemes import Scheme, resolve
+from sdesim.schemes import Scheme
+from sdesim.systems.points import run_form
 
 __all__ = [
     "SpectrumResult",
@@ -77,7 +80,7 @@ class SpectrumResult:
     params : the point; ``paths``, ``t_end``, ``dt``, ``seed`` the ensemble.
     paths_per_p : the paths each ``Lambda(p)`` used (:func:`cloning_paths`).
     runtime_s : wall time of the call.
-    system : a linear system's spectrum (:func:`sdesim.system_spectrum`): its name, dimension
+    system : a linear system's spectrum (:func:`sdesim.moment_spectrum` of a system): its name, dimension
         and parameters; ``None`` for eq. (8)'s.
     """
 
@@ -222,14 +225,45 @@ def analytic_spectrum(
     return analytic_values(p, floquet, lambda q: moment_lyapunov_exponent(*point, q).growth_rate)
 
 
+def _system_analytic(system: LinearSystem, p: tuple[float, ...]) -> tuple[list, list]:
+    """A system's analytic ``Lambda(p)`` (:func:`analytic_values`): ``p / 2`` times Floquet's
+    rate at gamma = 0, the p-th moment exponent (:func:`analytic.moment_exponent`) for even p."""
+    from analytic import moment_exponent
+    from analytic.systems import floquet
+    from analytic.systems.hierarchy import max_truncation_for
+
+    rate = float(floquet(system).growth_rate) if system.gamma == 0.0 else None
+
+    def moment(q: int) -> float | None:
+        # start at the paper's n = 15, or lower where the p-th moment system would be too big
+        top = max_truncation_for(system.n, q)
+        if top < 1:
+            return None  # no hierarchy of that size: the Monte Carlo alone
+        return moment_exponent(system, q, truncation=min(15, top)).growth_rate
+
+    return analytic_values(p, rate, moment)
+
+
+def _analytic(subject: Subject, p: tuple[float, ...]) -> tuple[list, list]:
+    """The analytic values beside a run: eq. (8)'s where eq. (8)'s step ran, the system's
+    otherwise."""
+    pts = subject.points
+    if pts.structure is None:
+        point = tuple(float(np.asarray(v)[0]) for v in pts.params[:5])
+        return analytic_spectrum(point, p)  # type: ignore[arg-type]
+    assert subject.systems is not None
+    return _system_analytic(subject.systems[0], p)
+
+
 def moment_spectrum(
-    eta: float,
-    omega: float,
-    b: float,
-    Omega: float,
-    gamma: float,
+    system: Any = None,
+    omega: float | None = None,
+    b: float | None = None,
+    Omega: float | None = None,
+    gamma: float | None = None,
     p: Any = DEFAULT_P,
     *,
+    eta: float | None = None,
     paths: int = 4096,
     t_end: float = 1000.0,
     dt: float = 0.05,
@@ -240,16 +274,20 @@ def moment_spectrum(
     window: tuple[float, float] | None = None,
     progress: bool = True,
     analytic: bool = True,
+    x0: Any = None,
     devices: Any = None,
+    form: str = "auto",
 ) -> SpectrumResult:
-    """Monte Carlo moment Lyapunov function ``Lambda(p)`` of eq. (8) and its almost-sure
-    exponent, with the analytic values beside them.
+    """Monte Carlo moment Lyapunov function ``Lambda(p) = lim (1/t) log E[Q^(p/2)]`` of a
+    linear system (or of eq. 8 at one point) and its almost-sure exponent, with the analytic
+    values beside them.
 
     Parameters
     ----------
-    eta, omega, b, Omega, gamma : the point of eq. (8).
+    system, omega, b, Omega, gamma, eta : the system, or eq. (8)'s point, as for
+        :func:`sdesim.simulate` (``p`` then by keyword, or sixth after eq. 8's five numbers).
     p : moment orders, real, ``|p| <= 12`` (:data:`DEFAULT_P`).
-    paths, t_end, dt, scheme, noise, seed, window, devices : as :func:`sdesim.simulate`.
+    paths, t_end, dt, scheme, noise, seed, window, x0, devices, form : as :func:`sdesim.simulate`.
     estimator : ``'auto'`` (plain unless the weights ``Q^(p/2)`` have an effective sample
         size below 100, then cloning for that ``p``), ``'plain'`` or ``'robust'`` (cloning for
         every ``p != 0``).
@@ -258,6 +296,7 @@ def moment_spectrum(
     Returns
     -------
     SpectrumResult
+        For a system, ``system`` is its name, dimension, parameters and the step's ``form``.
 
     Examples
     --------
@@ -268,7 +307,9 @@ def moment_spectrum(
     """
     started = time.perf_counter()
     ps = check_p(p)
-    pts = eq8_points([(eta, omega, b, Omega, gamma)], seed)
+    one = one_subject(system, eta, omega, b, Omega, gamma)
+    subject = subject_of([one], seed, x0, scheme=scheme, form=form)
+    pts = subject.points
     cfg = make_config(
         pts,
         paths=paths,
@@ -277,13 +318,16 @@ def moment_spectrum(
         scheme=scheme,
         noise=noise,
         estimator=estimator,
+        x0=subject.x0,
         window=window,
         devices=resolve_devices(devices),
     )
-    sch, law = resolve(scheme, cfg.method.noise, float(gamma))
-    point = tuple(pts.labels[0].values())
-    exact = (lambda: analytic_spectrum(point, ps)) if analytic else None  # type: ignore[arg-type]
-    return spectrum_of(ps, pts, cfg, sch, law, progress, exact, started)
+    ((sch, law),) = variants(pts, cfg)
+    exact = (lambda: _analytic(subject, ps)) if analytic else None
+    named = None
+    if subject.systems is not None:
+        named = {**subject.systems[0].as_dict(), "form": run_form(pts)}
+    return spectrum_of(ps, pts, cfg, sch, law, progress, exact, started, named)
 
 
 def spectrum_of(
@@ -307,13 +351,13 @@ def spectrum_of(
     values, methods = exact() if exact is not None else (none, none)
     return SpectrumResult(
         p=ps,
-        Lambda_mc=tuple(float(e.rate) for e in ests),
+        Lambda_mc=tuple(float(e.growth_rate) for e in ests),
         Lambda_mc_ci95=tuple(e.ci95 for e in ests),
         estimators=tuple(kinds),
         reasons=tuple(reasons),
         Lambda=tuple(values),
         analytic_method=tuple(methods),
-        lyapunov=float(lyap.rate),
+        lyapunov=float(lyap.growth_rate),
         lyapunov_ci95=lyap.ci95,
         params=dict(pts.labels[0]),
         paths=cfg.sampling.paths,

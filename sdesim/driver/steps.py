@@ -127,7 +127,7 @@ def _halving_parts(
         # slope would carry the window's oscillation, whose frequencies move with the step
         level = small.replace(grid=cfg.grid.finer(f))
         found = PlainRun(level, points).run(points, sch, law, meter, False)
-        rates.append([x.estimate.rate for x in found])
+        rates.append([x.estimate.growth_rate for x in found])
     bias = richardson_bias(np.array(rates), sch.weak_order)[back]
     how = (
         f"step halving at gamma = 0: {paths}-path runs on the same phases at "

@@ -239,7 +239,7 @@ def _moment_panel(
     pts = [(ETA, float(x), float(b), 1.0, g) for x in w for b in LYAPUNOV_BS]
     est = lyapunov_batch(pts, paths=paths, t_end=t_end, progress=progress)
     shape = (len(w), len(LYAPUNOV_BS))
-    lam = np.array([e.rate for e in est]).reshape(shape)
+    lam = np.array([e.growth_rate for e in est]).reshape(shape)
     lo = np.array([e.ci95[0] for e in est]).reshape(shape)
     hi = np.array([e.ci95[1] for e in est]).reshape(shape)
     bas = almost_sure_boundary(w, LYAPUNOV_BS, lam)

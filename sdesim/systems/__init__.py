@@ -1,28 +1,26 @@
-"""The Monte Carlo half for any linear system with a randomly phased parametric term.
+"""The Monte Carlo half's pieces for any linear system with a randomly phased parametric term.
 
     x' = [A0 + sum_k (A_k cos k psi + B_k sin k psi)] x,   psi = Omega t + phi + gamma W(t)
 
-* :mod:`~sdesim.systems.scheme` -- the split step (weak order 2, three-point noise, no cosine);
-* :mod:`~sdesim.systems.points` -- systems as the driver's points;
-* :mod:`~sdesim.systems.api` -- :func:`simulate_system`, :func:`simulate_systems`;
-* :mod:`~sdesim.systems.spectrum` -- :func:`system_spectrum`, the moment Lyapunov function.
+* :mod:`~sdesim.systems.scheme` -- the general split step (weak order 2, three-point noise, no
+  cosine);
+* :mod:`~sdesim.systems.points` -- systems as the driver's points, and the one choice of step
+  by structure (eq. 8's rotor step for eq. 8's form).
 
-The systems themselves, and their analytic half (hierarchy, Floquet, charts), are
-:mod:`analytic.systems`'; the step's exact discrete rate is :mod:`sdesim.discrete`'s.
+The entries that run them are the driver's (:func:`sdesim.simulate`, :func:`sdesim.simulate_batch`,
+:func:`sdesim.moment_spectrum`): a system goes where eq. (8)'s point goes.  The systems
+themselves, and their analytic half, are :mod:`analytic.systems`'; the step's exact discrete rate
+is :mod:`sdesim.discrete`'s.
 """
 
-from sdesim.systems.api import simulate_system, simulate_systems
-from sdesim.systems.points import system_points
+from sdesim.systems.points import ensemble_points, system_points
 from sdesim.systems.scheme import SystemParams, SystemShape, SystemSplit, resolve_system
-from sdesim.systems.spectrum import system_spectrum
 
 __all__ = [
     "SystemParams",
     "SystemShape",
     "SystemSplit",
+    "ensemble_points",
     "resolve_system",
-    "simulate_system",
-    "simulate_systems",
     "system_points",
-    "system_spectrum",
 ]

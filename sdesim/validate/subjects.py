@@ -145,9 +145,8 @@ def simulate_subjects(
 ) -> tuple[SimulationResult, ...]:
     """The Monte Carlo of ``subjects`` (all of one kind) as one batch: eq. (8)'s points by
     :func:`sdesim.simulate_batch`, systems (of one dimension) by
-    :func:`sdesim.simulate_systems`; ``kw`` are their keywords."""
+    :func:`sdesim.simulate_batch`; ``kw`` are their keywords."""
     if all(isinstance(s, Eq8Subject) for s in subjects):
         return simulate_batch([s.point for s in subjects], **kw)  # type: ignore[union-attr]
-    from sdesim.systems import simulate_systems
 
-    return simulate_systems([s.system for s in subjects], **kw)  # type: ignore[union-attr]
+    return simulate_batch([s.system for s in subjects], **kw)  # type: ignore[union-attr]

@@ -22,7 +22,7 @@ def test_absent_api_is_skipped_with_its_names(monkeypatch):
     monkeypatch.setattr(T, "_find", lambda module, name: None)
     row = T.mathieu(64, 10, 1e8)
     assert row["status"] == "skipped" and row["value"] is None
-    assert "analytic.mathieu" in row["note"] and "sdesim.simulate_system" in row["note"]
+    assert "analytic.mathieu" in row["note"] and "sdesim.simulate" in row["note"]
     system, why = T.four_state()
     assert system is None and "analytic.read_family" in why
     assert T.four_state_hierarchy(None, why)["status"] == "skipped"
@@ -32,7 +32,7 @@ def test_absent_api_is_skipped_with_its_names(monkeypatch):
 def _api(simulate, rate=None, read=None):
     table = {
         ("analytic", "mathieu"): lambda *p: SimpleNamespace(params=p),
-        ("sdesim", "simulate_system"): simulate,
+        ("sdesim", "simulate"): simulate,
         ("analytic", "growth_rate"): rate,
         ("analytic", "read_family"): read,
     }
@@ -41,7 +41,7 @@ def _api(simulate, rate=None, read=None):
 
 def test_failing_call_is_failed_with_the_error(monkeypatch):
     def boom(*a, **k):
-        raise TypeError("simulate_system() got an unexpected keyword 'seed'")
+        raise TypeError("simulate() got an unexpected keyword 'seed'")
 
     monkeypatch.setattr(T, "_find", _api(boom))
     row = T.mathieu(64, 10, 1e8)

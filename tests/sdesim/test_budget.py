@@ -103,8 +103,8 @@ def test_the_interval_of_the_exact_flow_holds_its_top_eigenvalue(point):
     batches = np.tile(log_q, (32, 1))  # every batch the exact curve: no sampling part at all
     est = plain_estimate(T, batches, np.ones(32), None, ())
     assert est.budget.sampling == pytest.approx(0.0, abs=1e-15)
-    assert est.ci95[0] <= top <= est.ci95[1], (est.rate, top, est.budget.how["window"])
-    assert abs(est.rate - top) > 1e-6  # the contrary: the slope alone misses it
+    assert est.ci95[0] <= top <= est.ci95[1], (est.growth_rate, top, est.budget.how["window"])
+    assert abs(est.growth_rate - top) > 1e-6  # the contrary: the slope alone misses it
 
 
 def test_the_budget_sums_its_parts():

@@ -30,7 +30,9 @@ def test_jackknife_on_identical_batches_has_zero_width():
     # identical batches: each group's slope is the same operations on the same numbers, bit for
     # bit; only the jackknife's means of equal values round, by an ulp or two of the rate
     # (ulp(0.01) = 1.7e-18), times t(7) sqrt(n - 1) ~ 6: ~2e-17 (1e-17 seen); abs = 1e-15 is 50x
-    assert est.rate == pytest.approx(0.01) and est.half_width == pytest.approx(0.0, abs=1e-15)
+    assert est.growth_rate == pytest.approx(0.01) and est.half_width == pytest.approx(
+        0.0, abs=1e-15
+    )
     assert est.groups == 8 and est.window == (50.0, 100.0)
 
 
@@ -39,7 +41,7 @@ def test_cloning_interval_is_a_t_interval_over_replicas():
     slopes = np.array([0.01, 0.012, 0.011, 0.009])
     est = cloning_estimate(t, slopes[:, None] * t)
     half = stats.t.ppf(0.975, 3) * slopes.std(ddof=1) / 2
-    assert est.rate == pytest.approx(slopes.mean()) and est.half_width == pytest.approx(half)
+    assert est.growth_rate == pytest.approx(slopes.mean()) and est.half_width == pytest.approx(half)
 
 
 def test_tail_diagnostic():

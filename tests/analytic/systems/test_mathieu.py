@@ -80,3 +80,16 @@ def test_moment_exponents_of_eq8s_form_are_eq8s_and_agree_with_the_general_hiera
     # two hierarchies built independently (eq. 8's banded one, the general Kronecker one)
     assert general.growth_rate == pytest.approx(fast.growth_rate, abs=1e-10)
     assert fast.converged and general.converged
+
+
+def test_eq8s_family_builds_eq8s_systems_and_its_plane_is_eq8s():
+    from analytic import critical_b, critical_curve, mathieu_family
+
+    family = mathieu_family(gamma=0.3)
+    assert family.system(omega=0.7, b=0.4) == mathieu(0.005, 0.7, 0.4, 1.0, 0.3)
+    w = np.array([0.45, 0.5, 0.55])
+    curve = critical_curve(family, "omega", w, "b", (0.0, 1.0))
+    assert curve.form == "mathieu"
+    np.testing.assert_array_equal(curve.y_crit, critical_b(0.005, w, 1.0, 0.3).b_crit)
+    # the same family on another plane (Omega, b) is the general chart's
+    assert critical_curve(family, "Omega", [1.0], "b", (0.0, 1.0)).form == "general"

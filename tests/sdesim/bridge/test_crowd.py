@@ -56,7 +56,7 @@ def test_stationary_response_matches_the_simulated_forced_response():
         paths=paths,
         t_end=300.0,
         dt=0.02,
-        theta0=0.0,
+        x0=(0.0, 0.0),
         progress=False,
     )
     late = np.asarray(fr.times) > 150.0  # the transient e^{-eta t / 2} is gone (< 1e-6)

@@ -8,7 +8,7 @@ import pytest
 
 import sdesim
 from analytic import ParameterError, read_bridge_file
-from analytic.bridge.runs import SynchronyLaw
+from analytic.bridge.run_inputs import SynchronyLaw
 from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
 
 # Strogatz et al.'s north span: its mode's M, B, K and their walkers

@@ -10,7 +10,7 @@ EXAMPLE = EXAMPLES / "millennium_central.toml"
 
 
 def test_simulate_json_and_saved_run_reads_back(run_json, capsys, tmp_path):
-    from sdesim.runs import load_run, plot_run
+    from sdesim.saved import load_run, plot_run
 
     npz, png = tmp_path / "run.npz", tmp_path / "run.png"
     d = run_json(

@@ -49,7 +49,7 @@ import pytest
 from scipy import stats
 
 from analytic import critical_b, growth_rate, read_family
-from sdesim import simulate_batch, simulate_systems
+from sdesim import simulate_batch
 from sdesim.budget import ErrorBudget
 from sdesim.driver.sequential import make_rules, precision_estimate, stop_reason
 from sdesim.estimators import GrowthRateEstimate
@@ -169,7 +169,7 @@ def test_the_intervals_of_an_example_system_hold_the_hierarchy():
     points = read_points(path / "coupled_oscillators_points.csv", family)
     reps = -(-1000 // len(points))  # 205 a point: >= 1000 pooled
     systems = [s for s in points for _ in range(reps)]
-    res = simulate_systems(systems, seed=[k for _ in points for k in range(reps)], **RUN)
+    res = simulate_batch(systems, seed=[k for _ in points for k in range(reps)], **RUN)
     refs = [growth_rate(s).growth_rate for s in points]
     hits = _count(res, [r for r in refs for _ in range(reps)], "systems")
     assert hits >= band(len(res)), hits

@@ -44,9 +44,9 @@ def test_the_step_part_of_the_coupled_example_covers_its_default_steps_bias():
     system = family.system(Omega=1.7, r=1.0, gamma=0.1)
     bias = abs(system_scheme_growth_rate(system, H) - growth_rate(system).growth_rate)
     assert bias > 5e-5  # the contrary: a bias no sampling interval of this size holds
-    from sdesim import simulate_system
+    from sdesim import simulate
 
-    r = simulate_system(system, paths=64, t_end=100.0, progress=False)
+    r = simulate(system, paths=64, t_end=100.0, progress=False)
     assert bias <= r.estimate.budget.step <= 3 * bias
 
 

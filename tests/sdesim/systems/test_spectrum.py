@@ -8,14 +8,13 @@ import numpy as np
 from analytic import moment_exponent
 from analytic.systems import mathieu, read_family
 from sdesim import moment_spectrum
-from sdesim.systems import system_spectrum
 from tests.conditioning import path_rounding, slope_rounding
 
 
 def test_eq8_spectrum_through_the_general_path():
     p = (0.005, 0.5, 0.1, 1.0, 0.5)
     kw = dict(p=(-1.0, 0.5, 2.0), paths=512, t_end=100.0, progress=False)
-    a = system_spectrum(mathieu(*p), **kw)
+    a = moment_spectrum(mathieu(*p), **kw)
     b = moment_spectrum(*p, **kw)
     # the same paths by the same step written twice: log E[Q^(p/2)] (|p / 2| <= 1) of the two
     # agree to path_rounding over 2000 steps, each exponent to the slope of that over the
@@ -33,7 +32,7 @@ def test_four_state_fourth_moment_holds_its_hierarchy():
     system = read_family("sdesim/examples/systems/coupled_oscillators.toml").system(
         Omega=1.2, gamma=0.3
     )
-    r = system_spectrum(system, p=(4.0,), paths=2048, t_end=300.0, seed=3, progress=False)
+    r = moment_spectrum(system, p=(4.0,), paths=2048, t_end=300.0, seed=3, progress=False)
     ref = moment_exponent(system, 4, truncation=12).growth_rate
     assert r.Lambda[0] is not None and abs(r.Lambda[0] - ref) < 1e-10
     lo, hi = r.Lambda_mc_ci95[0]
