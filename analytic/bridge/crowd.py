@@ -46,7 +46,6 @@ __all__ = [
     "ARUP_K",
     "CrowdMode",
     "arup_critical_pedestrians",
-    "combined_critical_crowd",
     "combined_critical_pedestrians",
     "effective_eta",
     "required_damping_ratio",
@@ -267,8 +266,3 @@ def required_damping_ratio(mode: CrowdMode, pedestrians: float, gamma: float) ->
         )
     # rate falls with zeta: the least zeta with rate < 0 is the root of -rate
     return _first_crossing(lambda z: -rate(z), base, hi, n=9)
-
-
-#: The old name of :func:`combined_critical_pedestrians` (deprecated; it does not warn yet:
-#: sdesim.reproduce still calls it).
-combined_critical_crowd = combined_critical_pedestrians

@@ -238,7 +238,7 @@ def _millennium() -> tuple[Claim, Claim]:
     """Section 6 twice: the paper's model (critical crowd per gamma, no walkers' damping) and
     the model with the walkers' own damping (the combined critical crowd at the file's first
     gamma)."""
-    from analytic import assess, combined_critical_crowd, read_bridge
+    from analytic import assess, combined_critical_pedestrians, read_bridge
 
     a = assess(read_bridge(MILLENNIUM))
     mode, gamma = a.bridge.crowd_mode(), a.bridge.gammas[0]
@@ -248,6 +248,9 @@ def _millennium() -> tuple[Claim, Claim]:
         *head, [v.gamma for v in a.verdicts], [_num(v.critical_pedestrians) for v in a.verdicts]
     )
     walkers = C.millennium_with_walkers(
-        *head, gamma, combined_critical_crowd(mode, gamma), float(mode.arup_critical_pedestrians)
+        *head,
+        gamma,
+        combined_critical_pedestrians(mode, gamma),
+        float(mode.arup_critical_pedestrians),
     )
     return paper, walkers

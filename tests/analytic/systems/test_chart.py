@@ -156,7 +156,7 @@ def test_footbridge_critical_crowd_is_the_lesser_of_the_two_modes_when_uncoupled
         b.mode: b for b in analytic.read_modes(ROOT / "sdesim" / "examples" / "millennium.toml")
     }
     each = [
-        analytic.combined_critical_crowd(modes[m].crowd_mode(), 0.5)
+        analytic.combined_critical_pedestrians(modes[m].crowd_mode(), 0.5)
         for m in ("centre span L1", "centre span L2")
     ]
     assert c.confirmed[0]
