@@ -71,7 +71,7 @@ def bias_curve(kind: str, noise: str) -> BiasCurve:
 
 def error(r: Run) -> float:
     """``|rate - hierarchy| + half-width`` of a run (NaN where the run has no estimate)."""
-    return abs(r.growth_rate - hierarchy_rate()) + r.half_width
+    return abs(r.rate - hierarchy_rate()) + r.half_width
 
 
 def measure_plan(tool: Tool, plan: Plan, to_target: bool, budget_s: float) -> list[Run]:
@@ -123,7 +123,7 @@ def make_row(tool: Tool, runs: list[Run], cost: Cost, plan: Plan, to_target: boo
         compile_s=runs[0].compile_s,
         dt=last.dt,
         paths=last.paths,
-        bias=abs(last.growth_rate - hierarchy_rate()),
+        bias=abs(last.rate - hierarchy_rate()),
         half_width=last.half_width,
         err=err,
         target_reached=reached,
