@@ -44,15 +44,6 @@ from analytic.bridge import (
 )
 from analytic.chart import critical_curve, least_critical, system_chart
 from analytic.chart_results import LeastCritical, SystemChart, SystemCurve
-from analytic.floquet import FloquetResult, floquet_growth_rate, monodromy
-from analytic.hierarchy import (
-    HierarchyResult,
-    determinant_sign,
-    hierarchy_growth_rate,
-    hierarchy_matrix,
-    moment_matrices,
-    spectral_abscissa,
-)
 from analytic.mathieu_chart import (
     BMin,
     CriticalCurve,
@@ -60,6 +51,15 @@ from analytic.mathieu_chart import (
     b_min,
     critical_b,
     stability_chart,
+)
+from analytic.mathieu_floquet import FloquetResult, floquet_growth_rate, monodromy
+from analytic.mathieu_hierarchy import (
+    HierarchyResult,
+    determinant_sign,
+    hierarchy_growth_rate,
+    hierarchy_matrix,
+    moment_matrices,
+    spectral_abscissa,
 )
 from analytic.model import SectionModel
 from analytic.moments import moment_lyapunov_exponent, pth_moment_matrix

@@ -23,7 +23,7 @@ from analytic._roots import first_unstable, refine_minimum
 from analytic._validate import ParameterError, check_choice, check_int
 from analytic.chart_results import LeastCritical, SystemChart, SystemCurve
 from analytic.eq8_plane import eq8_chart, eq8_curve, eq8_least, eq8_plane
-from analytic.hierarchy import DEFAULT_TRUNCATION
+from analytic.mathieu_hierarchy import DEFAULT_TRUNCATION
 from analytic.rate import growth_rate
 from analytic.systems.family import SystemFamily
 from analytic.systems.mathieu import FORMS

@@ -2,7 +2,7 @@
 
 The transition curve is found by root-finding in b at each omega, not read off a shaded grid: a
 scan in b brackets the first loss of stability and bisection narrows it, on the sign of the
-hierarchy's determinant for gamma > 0 (:func:`analytic.hierarchy.determinant_sign`; the ends
+hierarchy's determinant for gamma > 0 (:func:`analytic.mathieu_hierarchy.determinant_sign`; the ends
 confirmed with full eigenvalues) and on the Floquet rate at gamma = 0.
 """
 
@@ -23,8 +23,8 @@ from analytic._validate import (
     check_interval,
     check_positive,
 )
-from analytic.floquet import floquet_growth_rate
-from analytic.hierarchy import (
+from analytic.mathieu_floquet import floquet_growth_rate
+from analytic.mathieu_hierarchy import (
     DEFAULT_TRUNCATION,
     block_slogdet,
     determinant_sign,

@@ -18,7 +18,7 @@ for :math:`\psi = \Omega t + \phi + \gamma W` gives
 (:math:`\cos\psi\, e^{ik\psi} = (e^{i(k+1)\psi} + e^{i(k-1)\psi})/2`).  Truncated at
 :math:`|k| \le n` it is a linear system of size :math:`(p+1)(2n+1)`, and :math:`\Lambda(p)` is
 its top real eigenvalue, accepted and checked for convergence in n exactly as for eq. (21)
-(:func:`analytic.hierarchy.accept_top`, :func:`analytic.hierarchy.converge`).  Every norm of
+(:func:`analytic.mathieu_hierarchy.accept_top`, :func:`analytic.mathieu_hierarchy.converge`).  Every norm of
 ``x`` gives the same exponent, so :math:`E[Q^{p/2}]`, ``Q = th^2 + th th' + th'^2``, grows at
 the same rate.  At p = 2 the system is eq. (21) written in the monomials
 :math:`(\dot\theta^2, \theta\dot\theta, \theta^2)`: the same spectrum.
@@ -30,7 +30,7 @@ import numpy as np
 
 from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError, check_coefficients, check_int
-from analytic.hierarchy import (
+from analytic.mathieu_hierarchy import (
     DEFAULT_TRUNCATION,
     MAX_TRUNCATION,
     HierarchyResult,

@@ -1,7 +1,7 @@
 """Asymptotic stability boundaries: eq. (16) at gamma = 0 and first-order averaging for gamma > 0.
 
 Both are approximations for small b and eta against Omega; the exact answers come from
-:mod:`analytic.floquet` (gamma = 0) and :mod:`analytic.hierarchy` (any gamma), which the tests
+:mod:`analytic.mathieu_floquet` (gamma = 0) and :mod:`analytic.mathieu_hierarchy` (any gamma), which the tests
 compare them with.
 """
 

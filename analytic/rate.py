@@ -11,8 +11,8 @@ import numpy as np
 
 from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError, check_choice, check_coefficients, check_int
-from analytic.floquet import floquet_growth_rate
-from analytic.hierarchy import (
+from analytic.mathieu_floquet import floquet_growth_rate
+from analytic.mathieu_hierarchy import (
     DEFAULT_TRUNCATION,
     MAX_TRUNCATION,
     HierarchyResult,
@@ -48,7 +48,7 @@ class GrowthRate:
         Hierarchy: agreed with a larger truncation and no edge mode; Floquet: agreed with
         doubled RK4 steps to ``FLOQUET_ATOL``; averaging: always False (asymptotic).
     details : tuple
-        The per-point result objects (:class:`~analytic.hierarchy.HierarchyResult`, ...).
+        The per-point result objects (:class:`~analytic.mathieu_hierarchy.HierarchyResult`, ...).
     note : str or None
         What was done, in words (one point).
     system : LinearSystem or None

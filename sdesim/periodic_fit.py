@@ -72,7 +72,7 @@ POINTS_PER_COEFFICIENT = 2
 #: The interval's floor where (P1) holds [1/time]: the fit then has no sampling error to speak
 #: of (the phases' sample changes A, B, C, not lambda), and what is left is rounding, some
 #: 1e-14.  An interval that narrow would call the analytic side's own numerical error (Floquet's
-#: RK4 monodromy, ~5e-11 of relative error a period, analytic.floquet; the hierarchy's
+#: RK4 monodromy, ~5e-11 of relative error a period, analytic.mathieu_floquet; the hierarchy's
 #: truncation) a disagreement; 1e-9 sits above both and far below any rate that decides
 #: stability.
 RESOLUTION = 1e-9

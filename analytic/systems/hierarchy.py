@@ -16,7 +16,7 @@ for :math:`e^{im\psi}` (:math:`x` itself carries no dW),
 :math:`M_m = P_m + iQ_m` (:math:`M_{-m} = \overline{M_m}`), it is a real system of size
 :math:`s(2N+1)` with the complex one's spectrum.  The growth rate of :math:`E[Q^{p/2}]` is its
 top real eigenvalue, accepted and checked for convergence in N by eq. (21)'s own
-:func:`analytic.hierarchy.accept_top` and :func:`analytic.hierarchy.converge`.
+:func:`analytic.mathieu_hierarchy.accept_top` and :func:`analytic.mathieu_hierarchy.converge`.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ import scipy.sparse.linalg as spl
 
 from analytic._blas import single_blas_thread
 from analytic._validate import ParameterError, check_int
-from analytic.hierarchy import DEFAULT_TRUNCATION, HierarchyResult, accept_top, converge
+from analytic.mathieu_hierarchy import DEFAULT_TRUNCATION, HierarchyResult, accept_top, converge
 from analytic.moments import check_moment_order
 from analytic.systems.generator import generator_matrix, monomials, quadratic_weights
 from analytic.systems.system import LinearSystem, SystemStack
@@ -183,7 +183,7 @@ def _edge_weight(vec: np.ndarray, s: int) -> float:
 
 class _LazyVectors:
     """Eigenvectors computed on demand by inverse iteration (``vecs[:, i]``), so that
-    :func:`~analytic.hierarchy.accept_top` pays for the few vectors it inspects, not for all:
+    :func:`~analytic.mathieu_hierarchy.accept_top` pays for the few vectors it inspects, not for all:
     the hierarchy is banded, so a sparse LU of ``M - lambda`` costs little next to the dense
     eigenvalue solve (the largest part of a point's time)."""
 
@@ -205,7 +205,7 @@ class _LazyVectors:
 
 
 def top_mode(M: np.ndarray, s: int) -> tuple[float, float, float, float]:
-    """:func:`analytic.hierarchy.accept_top` of a real-form hierarchy matrix with blocks of s."""
+    """:func:`analytic.mathieu_hierarchy.accept_top` of a real-form hierarchy matrix with blocks of s."""
     vals = sl.eigvals(M, check_finite=False, overwrite_a=False)
     # accept_top only reads vecs[:, i]: the lazy vectors stand in for the full matrix
     vecs = cast(np.ndarray, _LazyVectors(M, vals))

@@ -13,7 +13,7 @@ from sdesim.cli.output import Printed, echo, wrote
 
 
 def _truncation(p: argparse.ArgumentParser, text: str | None = None) -> None:
-    from analytic.hierarchy import DEFAULT_TRUNCATION
+    from analytic.mathieu_hierarchy import DEFAULT_TRUNCATION
 
     p.add_argument("--truncation", type=int, default=DEFAULT_TRUNCATION, help=text)
 

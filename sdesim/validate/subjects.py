@@ -19,7 +19,7 @@ from analytic import (
     hierarchy_growth_rate,
     transition_curves,
 )
-from analytic.hierarchy import HierarchyResult
+from analytic.mathieu_hierarchy import HierarchyResult
 from analytic.systems import LinearSystem
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.driver import PARAM_NAMES, SimulationResult, simulate_batch
