@@ -170,12 +170,8 @@ class GrowthRateEstimate:
 
     def with_budget(self, budget: ErrorBudget) -> GrowthRateEstimate:
         """This estimate with ``budget``, its interval the rate -+ the budget's total."""
-        half = budget.total
-        return replace(
-            self,
-            budget=budget,
-            ci95=(float(self.growth_rate - half), float(self.growth_rate + half)),
-        )
+        rate, half = self.growth_rate, budget.total
+        return replace(self, budget=budget, ci95=(float(rate - half), float(rate + half)))
 
 
 @dataclass(frozen=True)
