@@ -9,20 +9,7 @@ from scipy import stats
 
 from analytic import ParameterError
 from sdesim.bridge.onset import crossings, crowd_sweep, onset_interval
-from sdesim.bridge.synchrony import SynchronyModel
-
-# Strogatz et al.'s north span with four times their force per walker (N_c ~ 37)
-FAST = SynchronyModel(
-    G_n=120.0,
-    C_per_m_s=16.0,
-    alpha_rad=math.pi / 2,
-    sigma_rad_s=0.63,
-    mean_rad_s=None,
-    gamma=0.0,
-    modal_mass_kg=1.13e5,
-    damping_n_s_m=1.10e4,
-    stiffness_n_m=4.73e6,
-)
+from tests.sdesim.bridge.north_span import FAST
 
 
 def test_crossings_interpolate_and_mark_the_ends():

@@ -10,19 +10,7 @@ import sdesim
 from analytic import ParameterError, read_bridge_file
 from analytic.bridge.run_inputs import SynchronyLaw
 from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
-
-# Strogatz et al.'s north span: its mode's M, B, K and their walkers
-NORTH = SynchronyModel(
-    G_n=30.0,
-    C_per_m_s=16.0,
-    alpha_rad=math.pi / 2,
-    sigma_rad_s=0.63,
-    mean_rad_s=None,
-    gamma=0.0,
-    modal_mass_kg=1.13e5,
-    damping_n_s_m=1.10e4,
-    stiffness_n_m=4.73e6,
-)
+from tests.sdesim.bridge.north_span import NORTH
 
 
 def test_closed_form_of_the_published_parameters():

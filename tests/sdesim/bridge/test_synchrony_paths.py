@@ -8,22 +8,8 @@ import numpy as np
 import pytest
 
 from analytic import ParameterError
-from sdesim.bridge.synchrony import SynchronyModel
 from sdesim.bridge.synchrony_paths import simulate_crowd
-
-# Strogatz et al.'s north span with four times their force per walker: the same dynamics at a
-# quarter of the crowd (N_c ~ 37), so that a run costs seconds
-FAST = SynchronyModel(
-    G_n=120.0,
-    C_per_m_s=16.0,
-    alpha_rad=math.pi / 2,
-    sigma_rad_s=0.63,
-    mean_rad_s=None,
-    gamma=0.0,
-    modal_mass_kg=1.13e5,
-    damping_n_s_m=1.10e4,
-    stiffness_n_m=4.73e6,
-)
+from tests.sdesim.bridge.north_span import FAST
 
 
 def test_an_uncoupled_crowd_stays_at_the_incoherent_order():
