@@ -9,6 +9,9 @@
 * :func:`growth_rate` -- the one entry for any system's mean-square rate (a
   :class:`LinearSystem`, or eq. 8's five numbers): the solver chosen by structure and gamma;
 * :func:`moment_lyapunov_exponent` -- Lambda(p) for even p, the p-th moment hierarchy;
+* :func:`moment_lyapunov`, :func:`lyapunov_exponent`, :func:`stability_index` -- Lambda(p) for
+  every real p, the almost-sure exponent Lambda'(0) and the stability index delta of any 2-D
+  system (eq. 8 among them), from the angle-phase eigenproblem (docs/moments.md);
 * :func:`critical_b`, :func:`b_min`, :func:`stability_chart` -- Figs. 2-6;
 * :func:`read_modes`, :func:`assess_mode`, :func:`combined_critical_pedestrians`,
   :func:`stationary_response` -- a real bridge's modes with the walkers' own damping
@@ -85,8 +88,22 @@ from analytic.systems import (
     read_family,
 )
 from analytic.systems import floquet as system_floquet
+from analytic.systems.spectrum2d import lyapunov_exponent, moment_lyapunov, stability_index
+from analytic.systems.spectrum2d_results import (
+    AngularTruncation,
+    LyapunovResult,
+    MomentLyapunovResult,
+    StabilityIndexResult,
+)
 
 __all__ = [
+    "AngularTruncation",
+    "LyapunovResult",
+    "MomentLyapunovResult",
+    "StabilityIndexResult",
+    "lyapunov_exponent",
+    "moment_lyapunov",
+    "stability_index",
     "Harmonic",
     "LeastCritical",
     "LinearSystem",
