@@ -274,8 +274,14 @@ def compile_variant(v: Variant, t_end: float, devices: tuple[Any, ...], paths: i
                 for arg, p in zip(args, mesh._IN_SPECS, strict=True)
             ]
         )
-    # (n_save, points, blocks, 3) per chunk: the blocks of all chunks in order
-    return lambda: np.concatenate([np.asarray(exe(*c)) for c in chunks], axis=2)
+
+    def run() -> np.ndarray:
+        # (n_save, points, blocks, 3) per chunk, the logs made on the host as the package
+        # makes them (programs.block_logs): the blocks of all chunks in order
+        outs = [programs.block_logs(*(np.asarray(a) for a in exe(*c))) for c in chunks]
+        return np.concatenate(outs, axis=2)
+
+    return run
 
 
 def _placed(arg: Any, sharding: NamedSharding) -> Any:

@@ -33,7 +33,7 @@ from sdesim._io import Stage
 from sdesim.driver.config import EnsembleConfig
 from sdesim.driver.mesh import Runner
 from sdesim.driver.points import Points
-from sdesim.driver.programs import ProgramSpec
+from sdesim.driver.programs import ProgramSpec, block_logs
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
 
@@ -106,8 +106,8 @@ class PlainSums:
         s = self.cfg.sampling
         return _round_chunk(s.chunk, self.group * ndev, s.paths)
 
-    def absorb(self, first: int, out: np.ndarray, valid: np.ndarray) -> None:
-        merge_blocks(self, first, out, valid)
+    def absorb(self, first: int, out: tuple[np.ndarray, np.ndarray], valid: np.ndarray) -> None:
+        merge_blocks(self, first, block_logs(*out), valid)
 
     @staticmethod
     def merge(a: np.ndarray, block: np.ndarray) -> None:

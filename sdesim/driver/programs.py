@@ -35,6 +35,7 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from jax import lax
 
 from sdesim import noise as noise_mod
@@ -44,7 +45,9 @@ from sdesim.model import synchronised_gamma
 from sdesim.noise import Noise
 from sdesim.schemes import Scheme
 
-__all__ = ["ProgramSpec", "PathAxis", "PROGRAMS", "block_stats", "pow2", "split_octaves"]
+__all__ = [
+    "ProgramSpec", "PathAxis", "PROGRAMS", "block_stats", "block_logs", "pow2", "split_octaves",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -84,10 +87,13 @@ class ProgramSpec:
         """The per-device body ``(params, seeds, indices, valid) -> output`` of this program."""
         return PROGRAMS[self.reduction](self)
 
-    def out_layout(self) -> PathAxis:
+    def out_layout(self) -> Any:
         """Where the blocks of paths lie in the output: ``(n_save, points, blocks, stats)``
-        for ``plain`` and ``powers``, ``(n_save, points, blocks)`` otherwise."""
-        return PathAxis(4, 2) if self.reduction in ("plain", "powers") else PathAxis(3, 2)
+        for ``powers``, that and the blocks' top octaves ``(n_save, points, blocks)`` for
+        ``plain`` (:func:`block_stats`), ``(n_save, points, blocks)`` otherwise."""
+        if self.reduction == "plain":
+            return PathAxis(4, 2), PathAxis(3, 2)
+        return PathAxis(4, 2) if self.reduction == "powers" else PathAxis(3, 2)
 
 
 @dataclass(frozen=True)
@@ -220,12 +226,20 @@ def split_octaves(q: jax.Array) -> tuple[jax.Array, jax.Array]:
 _LN2 = math.log(2.0)
 
 
-def block_stats(octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int) -> jax.Array:
-    """Per block of ``block`` paths, with ``Q_i = 2^octaves_i r_i``: ``log sum Q``,
-    ``log sum Q^2``, ``log max Q`` (``-inf`` for a block without valid paths).
+def block_stats(
+    octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int
+) -> tuple[jax.Array, jax.Array]:
+    """Per block of ``block`` paths, with ``Q_i = 2^octaves_i r_i``: ``(sums, top)``, where
+    ``top`` is the block's largest octave and ``sums`` holds ``sum w``, ``sum w^2``, ``max w``
+    for ``w_i = Q_i 2^-top`` (:func:`block_logs` makes the logs of the sums of ``Q``).
 
-    The paths are summed as ``r_i 2^(octaves_i - max octaves)``, so one ``log`` a block
-    suffices and the sums neither overflow nor underflow where it matters.
+    The paths are summed as ``r_i 2^(octaves_i - top)``, so the sums neither overflow nor
+    underflow where it matters.  The logs are left to the host: XLA's CPU backend contracts a
+    product and a sum into one fused multiply-add where the two land in one loop, and whether
+    they do depends on the fusion the shapes (the chunk per device) lead it to, so ``log s +
+    top ln 2`` computed here differed in the last bit between chunk sizes, and so between
+    device counts (1.8e-15 in ``log_mean_q`` at T = 600).  The sums are exact products by
+    powers of two and pairwise adds, the same in any fusion; ``max w`` as well.
     """
     lowest = jnp.iinfo(octaves.dtype).min // 4
     e = jnp.where(valid, octaves, lowest).reshape(octaves.shape[:-1] + (-1, block))
@@ -234,11 +248,22 @@ def block_stats(octaves: jax.Array, r: jax.Array, valid: jax.Array, block: int) 
     # <= 2, exact but for paths below 2^-1022 of the block's largest, which count as 0: a
     # sum that holds the largest (>= 1/2) does not see them (they are below its half-ulp)
     w = x * pow2(e - top, r.dtype)
-    shift = top[..., 0].astype(r.dtype) * _LN2
-    s1 = jnp.log(tree_sum(w)) + shift
-    s2 = jnp.log(tree_sum(w * w)) + 2 * shift
-    mx = jnp.log(jnp.max(w, axis=-1)) + shift
-    return jnp.stack([s1, s2, mx], axis=-1)
+    # the squares as their own values before the adds: the barrier keeps the product apart
+    # from the first add, where a fused multiply-add could form in one fusion and not another
+    sq = lax.optimization_barrier(w * w)
+    sums = jnp.stack([tree_sum(w), tree_sum(sq), jnp.max(w, axis=-1)], axis=-1)
+    return sums, top[..., 0]
+
+
+def block_logs(sums: np.ndarray, top: np.ndarray) -> np.ndarray:
+    """``log sum Q``, ``log sum Q^2``, ``log max Q`` per block from :func:`block_stats`'
+    ``(sums, top)`` (``-inf`` for a block without valid paths), on the host in the sums'
+    dtype: numpy rounds the product ``top ln 2`` before the sum, on any layout."""
+    dt = sums.dtype.type
+    shift = top.astype(sums.dtype) * dt(_LN2)
+    with np.errstate(divide="ignore"):
+        logs = np.log(sums)
+    return np.stack([logs[..., 0] + shift, logs[..., 1] + 2 * shift, logs[..., 2] + shift], -1)
 
 
 def _renormalised(spec: ProgramSpec, reduce: Any):
@@ -259,7 +284,7 @@ def _renormalised(spec: ProgramSpec, reduce: Any):
             return (state, octaves), reduce(octaves, r, valid)
 
         _, out = lax.scan(outer, (state, octaves), jnp.arange(spec.grid.n_save, dtype=jnp.uint32))
-        return out  # (n_save, points, chunk // group, statistics)
+        return out  # (n_save, points, chunk // group, statistics), or a tuple of such
 
     return run
 

@@ -105,6 +105,29 @@ def test_two_processes_of_two_host_devices_match_one_device_bit_for_bit(single, 
             _assert_identical(single, got, (2, 4))
 
 
+def _long_run(devices: int, out: Path) -> np.lib.npyio.NpzFile:
+    done = subprocess.run(
+        [sys.executable, str(WORKER), str(out), "--devices", str(devices), "--long"],
+        env=_env(),
+        capture_output=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr.decode(errors="replace")[-3000:]
+    return np.load(out)
+
+
+def test_the_default_chunk_over_a_long_run_is_bit_for_bit_on_one_and_two_devices(tmp_path):
+    # T = 600 with the default chunk: 4096 paths a device on one device, 2048 on each of two,
+    # so the two programs differ in shape.  Long enough that the blocks' largest octaves leave
+    # 0, where a product and a sum that XLA fused into one multiply-add in one of the shapes
+    # alone once moved log_mean_q by 1.8e-15 (sdesim.driver.programs.block_stats).
+    one = _long_run(1, tmp_path / "one.npz")
+    two = _long_run(2, tmp_path / "two.npz")
+    assert tuple(one["layout"]) == (1, 1) and tuple(two["layout"]) == (1, 2)
+    for name in set(one.files) - {"layout"}:
+        np.testing.assert_array_equal(two[name], one[name], err_msg=name, strict=True)
+
+
 def test_devices_argument_is_checked():
     with pytest.raises(ParameterError, match="devices"):
         simulate(0.005, 0.5, 0.1, 1.0, 0.5, paths=64, t_end=5.0, devices=0, progress=False)

@@ -7,7 +7,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from sdesim.driver.programs import block_stats, pow2, split_octaves
+from sdesim.driver.programs import block_logs, block_stats, pow2, split_octaves
 from sdesim.estimators import tree_sum
 
 
@@ -68,5 +68,7 @@ def test_block_stats_equal_the_ldexp_form_bit_for_bit(dtype):
     valid = rng.uniform(size=256) < 0.9
     with jax.enable_x64(dtype == "float64"):
         args = (jnp.asarray(octaves), jnp.asarray(r), jnp.asarray(valid), 16)
-        got, want = np.asarray(block_stats(*args)), np.asarray(_block_stats_by_ldexp(*args))
+        sums, top = block_stats(*args)
+        got = block_logs(np.asarray(sums), np.asarray(top))
+        want = np.asarray(_block_stats_by_ldexp(*args))
     np.testing.assert_array_equal(got, want, strict=True)
