@@ -86,6 +86,7 @@ def long_case() -> dict:
     )
     out = _kept("long", r)
     d = r.diagnostics
+    assert d is not None  # a plain run's
     out["long/diagnostics"] = [float(getattr(d, f)) for f in d.__dataclass_fields__]
     return out
 
