@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -379,16 +380,29 @@ def stability_index(
     if ends is None:
         note = f"Lambda keeps its sign for 0 < |p| <= {MAX_ABS_P:g} on that side"
         return StabilityIndexResult(None, None, MAX_ABS_P, lam.lyapunov, 0.0, lam.convergence, note)
-    return _root(solver, ends, lam.lyapunov)
+    return _root(solver, ends, lam.lyapunov, adaptive)
+
+
+def _brent(solver: _Solver, t: Truncation, lo: float, hi: float) -> float:
+    """The root of Lambda in [lo, hi] at the fixed truncation t."""
+    return float(brentq(lambda q: solver.moment(q, t), lo, hi, xtol=1e-12, rtol=1e-12))
+
+
+def _settled_at(solver: _Solver, p: float, t: Truncation, adaptive: bool) -> AngularTruncation:
+    """Lambda(p) settled in the truncation from t: its convergence record."""
+    return _settle(solver, lambda tt, s: solver.moment(p, tt, s), t, adaptive)[1]
 
 
 def _root(
     solver: _Solver,
     ends: tuple[MomentLyapunovResult, MomentLyapunovResult],
     lyapunov: float,
+    adaptive: bool,
 ) -> StabilityIndexResult:
-    """Brent's method at the larger of the ends' truncations, then the checks: the change of
-    Lambda(delta) over the least slope a convex Lambda allows there,
+    """Brent's method at the larger of the ends' truncations, then Lambda(delta) settled in the
+    truncation from there (an even p's ends settle early, a fractional delta may need more),
+    and Brent again at the settled truncation if it moved.  delta's own uncertainty is the
+    change of Lambda(delta) over the least slope a convex Lambda allows there,
     |Lambda(inner)| / |delta - inner| (the chord from the inner end)."""
     inner, outer = ends
     t = (
@@ -396,17 +410,15 @@ def _root(
         max(inner.convergence.truncation[1], outer.convergence.truncation[1]),
     )
     lo, hi = sorted((inner.p, outer.p))
-    solver.positive = True
-    delta = float(brentq(lambda q: solver.moment(q, t), lo, hi, xtol=1e-12, rtol=1e-12))
-    ta = (t[0] + max(2, t[0] // 2), t[1])
-    tp = (t[0], t[1] + max(4, t[1] // 2))
-    at = solver.moment(delta, t)
-    da, dp = abs(solver.moment(delta, ta, at) - at), abs(solver.moment(delta, tp, at) - at)
+    for _ in range(4):
+        delta = _brent(solver, t, lo, hi)
+        conv = _settled_at(solver, delta, t, adaptive)
+        if conv.truncation == t:
+            break
+        t = conv.truncation
     slope = abs(inner.moment_exponent) / abs(delta - inner.p)
-    tol = ATOL + RTOL * slope * abs(delta)
-    ok = max(da, dp) <= tol and inner.converged and outer.converged and solver.positive
-    conv = AngularTruncation(t, ta, tp, da, dp, tol, bool(ok))
+    ok = conv.converged and inner.converged and outer.converged
+    conv = replace(conv, converged=bool(ok))
     note = f"Brent's method on Lambda between p = {lo:g} and {hi:g}; {_pick_note(solver)}"
-    return StabilityIndexResult(
-        delta, (lo, hi), MAX_ABS_P, lyapunov, max(da, dp) / slope, conv, note
-    )
+    difference = max(conv.difference_a, conv.difference_psi) / slope
+    return StabilityIndexResult(delta, (lo, hi), MAX_ABS_P, lyapunov, difference, conv, note)
