@@ -41,6 +41,7 @@ from analytic.bridge.crowd import (
     arup_critical_pedestrians,
     combined_critical_pedestrians,
 )
+from analytic.bridge.macdonald import population_force
 from analytic.bridge.macdonald_crowd import MacdonaldMode, macdonald_critical_pedestrians
 from analytic.bridge.run_inputs import SynchronyInputs, SynchronyLaw
 from analytic.bridge.site import Bridge
@@ -49,6 +50,9 @@ __all__ = [
     "CLOSED_FORM_MODELS",
     "MODELS",
     "critical_pedestrians_by_model",
+    "model_bridge",
+    "moving_mass",
+    "net_damping_rate",
     "synchrony_critical_pedestrians",
     "synchrony_damped_critical_pedestrians",
     "synchrony_gain",
@@ -129,6 +133,69 @@ def synchrony_damped_critical_pedestrians(mode: CrowdMode, s: SynchronyLaw) -> f
             return float(brentq(margin, prev, float(n), xtol=1e-9 * n))
         prev = float(n)
     return math.inf
+
+
+#: Each model's reading of Hof's law, kappa (None: the file's ``walkers.absolute_share``).
+_KAPPA = {"macdonald": None, "macdonald_relative": 0.0, "macdonald_absolute": 1.0}
+
+
+def model_bridge(bridge: Bridge, model: str) -> Bridge:
+    """``bridge`` with the walkers' damping law of ``model`` (one of :data:`MODELS`): Arup's
+    constant k for ``arup``, ``combined`` and ``synchrony_damped`` under a constant-k file,
+    Macdonald's walkers with the model's kappa for the three Macdonald models, no damping
+    (k = 0, constant) for ``synchrony`` alone; the file's own law for the others."""
+    if model not in MODELS:
+        raise ValueError(f"model = {model!r}: must be one of {MODELS}")
+    if model == "synchrony":
+        return replace(bridge, walker_model="constant-k", pedestrian_k=0.0)
+    if model in _KAPPA:
+        kappa = _KAPPA[model]
+        kappa = bridge.walkers.absolute_share if kappa is None else kappa
+        return replace(
+            bridge,
+            walker_model="macdonald",
+            walkers=replace(bridge.walkers, absolute_share=kappa),
+        )
+    if model == "arup":
+        return replace(bridge, walker_model="constant-k")
+    return bridge
+
+
+def net_damping_rate(
+    bridge: Bridge, model: str, synchrony: SynchronyLaw | None, pedestrians: float
+) -> tuple[float, float]:
+    """The mode's damping rate left with ``pedestrians`` walkers under ``model`` [1/s], and
+    its circular frequency there [rad/s]: the walkers' damping of :func:`model_bridge`
+    (eta_eff of eq. 1 or eq. W4), less the phase-locking gain of eq. (S1) for the two
+    synchrony models,
+
+        eta_net = eta_eff(N) - gain(omega_N) N / (M + p N m_p).
+
+    Zero at the model's critical crowd for every model but ``combined``, whose parametric
+    term of eq. (8) is not a damping (its rate is eta_eff's).  ``nan`` for a synchrony model
+    without a ``[synchrony]`` table."""
+    cm = model_bridge(bridge, model).crowd_mode()
+    n = float(pedestrians)
+    eta, w = cm.eta_eff(n), cm.omega_eff(n)
+    if model in ("synchrony", "synchrony_damped"):
+        if synchrony is None:
+            return math.nan, w
+        eta -= synchrony_gain(synchrony, w, cm.omega) * n / _moving_mass(cm, n)
+    return eta, w
+
+
+def moving_mass(bridge: Bridge, model: str, pedestrians: float) -> float:
+    """The mass moving with the mode under ``model`` with ``pedestrians`` walkers [kg]."""
+    return _moving_mass(model_bridge(bridge, model).crowd_mode(), float(pedestrians))
+
+
+def _moving_mass(cm: CrowdMode, n: float) -> float:
+    """M + p N m_p(f_N), the modal mass with Macdonald's walkers' added mass [kg] (M under a
+    constant k, whose walkers add none)."""
+    if cm.walkers is None:
+        return cm.modal_mass_kg
+    f = cm.omega_eff(n) / (2.0 * math.pi)
+    return cm.modal_mass_kg + cm.participation * n * population_force(f, cm.walkers).added_mass_kg
 
 
 def _macdonald(b: Bridge, kappa: float) -> float:

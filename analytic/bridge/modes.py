@@ -29,6 +29,9 @@ __all__ = ["MODE_SHAPES", "bridge_from_dict", "mode_bridge"]
 MODE_SHAPES = {"sine": (SINE_PARTICIPATION, SINE_FORCE_SHARE)}
 #: A mode's observed onset, the bracket of a crowd test (analytic.bridge.onsets).
 ONSET_KEYS = ("onset_stable_pedestrians", "onset_unstable_pedestrians")
+#: The key naming the models whose inputs were fitted to the mode's onset (which the onset is
+#: then no evidence for: :mod:`analytic.bridge.headline`).
+FITTED_KEY = "onset_fitted_models"
 
 
 @dataclass(frozen=True)
@@ -93,7 +96,7 @@ def _table_mode(m: Table) -> _Mode:
     f = _positive(m, "frequency_hz", m.need("frequency_hz"))
     zeta = float(check_real(m.key("damping_ratio"), m.need("damping_ratio"), lo=0.0, hi=1.0))
     known = None if m.has("participation") or m.has("force_share") else str(shape)
-    for key in ONSET_KEYS:  # an observation, read by analytic.bridge.onsets: its source kept
+    for key in (*ONSET_KEYS, FITTED_KEY):  # an observation (analytic.bridge.onsets): sourced
         if m.has(key):
             m.need(key)
     return _Mode(name, span, f, ("ratio", zeta), modal, p, share, own_table=True, shape=known)

@@ -23,9 +23,9 @@ from typing import Any
 
 from analytic._validate import ParameterError, check_real, quoted
 from analytic.bridge.models import MODELS, critical_pedestrians_by_model
-from analytic.bridge.modes import ONSET_KEYS
+from analytic.bridge.modes import FITTED_KEY, ONSET_KEYS
 from analytic.bridge.reader import BridgeFile, read_bridge_file
-from analytic.bridge.sources import NO_ENTRY, source_texts
+from analytic.bridge.sources import NO_ENTRY, is_unsourced, source_texts
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -57,15 +57,23 @@ TABLE_MODELS = (
 
 @dataclass(frozen=True)
 class ObservedOnset:
-    """An observed onset: stable at ``stable``, unstable at ``unstable`` walkers, sourced."""
+    """An observed onset: stable at ``stable``, unstable at ``unstable`` walkers, with the
+    bracket's two sources, and the ``fitted`` models (of :data:`MODELS`) whose inputs were
+    fitted to it (the mode's ``onset_fitted_models``)."""
 
     stable: float
     unstable: float
     sources: tuple[str, str]
+    fitted: tuple[str, ...] = ()
 
     @property
     def middle(self) -> float:
         return 0.5 * (self.stable + self.unstable)
+
+    @property
+    def sourced(self) -> bool:
+        """Whether both ends of the bracket have a source (neither UNSOURCED)."""
+        return not any(is_unsourced(s) for s in self.sources)
 
 
 def observed_onsets(
@@ -100,8 +108,19 @@ def observed_onsets(
                 f"range: must be at least onset_stable_pedestrians = {lo:g}"
             )
         srcs = tuple(texts.get(f"modes[{i}].{k}", NO_ENTRY) for k in ONSET_KEYS)
-        out[str(mode.get("name", f"mode {i}"))] = ObservedOnset(lo, hi, (srcs[0], srcs[1]))
+        fitted = _fitted(mode.get(FITTED_KEY, []), f"modes[{i}].{FITTED_KEY}")
+        out[str(mode.get("name", f"mode {i}"))] = ObservedOnset(lo, hi, (srcs[0], srcs[1]), fitted)
     return out
+
+
+def _fitted(value: Any, key: str) -> tuple[str, ...]:
+    """The ``onset_fitted_models`` list, checked: names of :data:`MODELS`."""
+    if not isinstance(value, list) or any(v not in MODELS for v in value):
+        raise ParameterError(
+            f"{key} = {quoted(value)} is not allowed: must be a list of model names from "
+            f"{list(MODELS)}"
+        )
+    return tuple(str(v) for v in value)
 
 
 def _count(table: dict[str, Any], prefix: str, key: str) -> float:
@@ -137,6 +156,8 @@ class OnsetRow:
             "frequency_hz": self.frequency_hz,
             "observed_pedestrians": [self.observed.stable, self.observed.unstable],
             "observed_sources": list(self.observed.sources),
+            "observed_sourced": self.observed.sourced,
+            "fitted_models": list(self.observed.fitted),
             "critical_pedestrians_by_model": {m: num(v) for m, v in self.predicted.items()},
             "ratio_by_model": {m: num(self.ratio(m)) for m in self.predicted},
         }

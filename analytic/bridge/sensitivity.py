@@ -26,7 +26,7 @@ from typing import Any
 
 from analytic._validate import ParameterError, check_real
 from analytic.bridge.models import MODELS, critical_pedestrians_by_model
-from analytic.bridge.modes import mode_bridge
+from analytic.bridge.modes import FITTED_KEY, ONSET_KEYS, mode_bridge
 from analytic.bridge.reader import BridgeFile
 from analytic.bridge.run_inputs import SynchronyInputs, read_synchrony
 from analytic.bridge.site import Bridge
@@ -63,7 +63,7 @@ DEFAULT_RANGES = {"walkers.absolute_share": (0.0, 1.0)}
 #: Macdonald's walkers (the combined model's law).
 DEFAULT_CHOICES = {"crowd.walker_model": ("constant-k", "macdonald")}
 #: Keys that record an observation, not a model input.
-OBSERVATIONS = ("onset_stable_pedestrians", "onset_unstable_pedestrians")
+OBSERVATIONS = (*ONSET_KEYS, FITTED_KEY)
 
 #: A swing |log(N_high / N_low)| below this is no swing: the inputs that do not enter a model
 #: still move it by the last digits of the mode's calibration (the cable length is solved to

@@ -24,11 +24,20 @@ from analytic.bridge import (
     danger_map,
     read_bridge_file,
 )
+from analytic.bridge.headline import Headline, choose_headline
 from analytic.bridge.models import CLOSED_FORM_MODELS, MODELS, critical_pedestrians_by_model
-from analytic.bridge.onsets import OnsetTable, onset_rows
+from analytic.bridge.onsets import OnsetTable, observed_onsets, onset_rows
 from analytic.bridge.sensitivity import Sensitivity, one_at_a_time
-from analytic.bridge.sobol import SAMPLES, SobolIndices, check_samples, sobol_study
+from analytic.bridge.sobol import (
+    SAMPLES,
+    SOBOL_MODELS,
+    SobolIndices,
+    check_samples,
+    sobol_study,
+)
+from analytic.bridge.verdict import BridgeVerdict, mode_verdict
 from sdesim.bridge.crowd import CriticalCrowdCheck, critical_pedestrians_mc
+from sdesim.bridge.evidence import evidence
 from sdesim.bridge.fragility import Fragility, crowds_to_pass, fragility_curves
 from sdesim.bridge.onset import CrowdSweep, crowd_sweep
 from sdesim.bridge.response import BridgeResponse, bridge_response
@@ -77,6 +86,9 @@ class BridgeReport:
         The selected mode's one-at-a-time study (None: not run, ``--sensitivity``).
     sobol : tuple of SobolIndices or None
         Its variance-based indices per model (None: not run).
+    verdict : BridgeVerdict or None
+        Per mode and for the bridge, at the file's crowd, under the headline model
+        (:mod:`analytic.bridge.verdict`): the report's first line.
     """
 
     file: BridgeFile
@@ -94,6 +106,7 @@ class BridgeReport:
     fragility: Fragility | None = None
     sensitivity: Sensitivity | None = None
     sobol: tuple[SobolIndices, ...] | None = None
+    verdict: BridgeVerdict | None = None
 
     @property
     def selected(self) -> ModeAssessment:
@@ -105,6 +118,12 @@ class BridgeReport:
         map, every mode's row (with its check and, on its mode, the synchrony sweep), the
         forced response."""
         out = self.assessment.as_dict()
+        # the top-level verdict is the bridge's under the headline model; the paper's model
+        # alone on the selected mode keeps its own key (docs/changelog.md)
+        out["parametric_model_stable"] = out["stable"]
+        if self.verdict is not None:
+            out["stable"] = self.verdict.stable
+            out["verdict"] = self.verdict.as_dict()
         out["mode"] = self.bridge.mode
         out["unsourced"] = list(self.file.unsourced)
         out["stale_sources"] = list(self.file.stale_sources)
@@ -229,8 +248,9 @@ def _mode(
 
 
 def _report_text(r: BridgeReport) -> str:
-    """The whole text report of a :class:`BridgeReport`."""
+    """The whole text report of a :class:`BridgeReport`: the verdict first."""
     lines = [
+        *([r.verdict.format(), ""] if r.verdict is not None else []),
         *_selected(r),
         "",
         "every mode: critical crowds (walkers) of three models, and the file's crowd",
@@ -333,9 +353,11 @@ def _studies(
     bridge: Bridge,
     by: dict[str, float],
     studies: Studies,
+    headline: str,
     progress: Callable[[str], None] | None,
 ) -> dict[str, Any]:
-    """The fragility curves and the sensitivity study of the selected mode, as asked."""
+    """The fragility curves and the sensitivity study of the selected mode, as asked, the
+    ``headline`` model's Sobol indices among them."""
     out: dict[str, Any] = {}
     if studies.fragility:
         out["fragility"] = fragility_curves(
@@ -347,7 +369,10 @@ def _studies(
     if studies.sensitivity:
         oat = one_at_a_time(f, bridge.mode, progress=progress)
         out["sensitivity"] = oat
-        out["sobol"] = sobol_study(f, oat, n=studies.sobol_samples, progress=progress)
+        models = SOBOL_MODELS + ((headline,) if headline not in SOBOL_MODELS else ())
+        out["sobol"] = sobol_study(
+            f, oat, models=models, n=studies.sobol_samples, progress=progress
+        )
     return out
 
 
@@ -381,6 +406,8 @@ def assess_bridge(
     by = _by_model(f, modes)
     rows = onset_rows(f, dict(zip(f.mode_names, by, strict=True)))
     i = f.mode_names.index(bridge.mode)
+    headline = choose_headline(evidence(rows, f.name), by[i])
+    extra = _studies(f, bridge, by[i], studies, headline.model, progress)
     return BridgeReport(
         file=f,
         bridge=bridge,
@@ -394,5 +421,35 @@ def assess_bridge(
         comfort=modes[i].comfort_curve(),
         by_model=by,
         onsets=OnsetTable(rows) if rows else None,
-        **_studies(f, bridge, by[i], studies, progress),
+        verdict=_verdict(f, bridge.mode, modes, by, headline, extra),
+        **extra,
     )
+
+
+def _verdict(
+    f: BridgeFile,
+    selected: str,
+    modes: tuple[ModeAssessment, ...],
+    by: tuple[dict[str, float], ...],
+    headline: Headline,
+    studies: dict[str, Any],
+) -> BridgeVerdict:
+    """Every mode's verdict under the ``headline`` model (chosen on the onsets held and the
+    file's), the selected mode's with its studies (they ran on it alone)."""
+    onsets = observed_onsets(f.path, f.data)
+    verdicts = []
+    for b, m, crowds in zip(f.modes, modes, by, strict=True):
+        own = b.mode == selected
+        verdicts.append(
+            mode_verdict(
+                b,
+                headline,
+                crowds,
+                f.synchrony,
+                m.force_per_walker_n,
+                observed=onsets.get(b.mode),
+                sensitivity=studies.get("sensitivity") if own else None,
+                sobol=studies.get("sobol") if own else None,
+            )
+        )
+    return BridgeVerdict(f.name, headline, tuple(verdicts))

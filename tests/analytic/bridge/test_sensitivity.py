@@ -33,7 +33,7 @@ def test_every_estimate_has_a_range_or_a_reason():
         "macdonald",
     )
     assert "not a number" in r["modes[0].shape"].reason
-    assert "observation" in r["modes[0].onset_stable_pedestrians"].reason
+    assert "observation" in r["modes[0].onset_fitted_models"].reason
     assert "zero" in r["synchrony.gamma"].reason
     # the file's own range wins
     own = bridge_file_from_dict(

@@ -59,3 +59,18 @@ def test_the_pieces_can_be_left_out(short_strogatz, cheap_grids):
     assert "critical_pedestrians_mc" not in d["modes"][0]
     with pytest.raises(ParameterError, match="mode = 'west span' is not in"):
         assess_bridge(short_strogatz, mode="west span")
+
+
+def test_the_verdict_comes_first_and_the_top_level_stable_is_the_bridges(short_report):
+    text = short_report.format()
+    assert text.splitlines()[0].startswith(f"VERDICT {short_report.file.name}: ")
+    d = json.loads(to_json(short_report.as_dict()))
+    v = d["verdict"]
+    assert d["stable"] is v["stable"] and v["verdict"] in text.splitlines()[0]
+    # the paper's model alone keeps its answer under its own key
+    assert d["parametric_model_stable"] is all(x["stable"] for x in d["verdicts"])
+    (mode,) = v["modes"]
+    assert mode["model"] == v["headline"]["model"] == v["headline"]["ranking"][0]
+    crowd = mode["critical_pedestrians"]
+    assert mode["stable"] is (crowd is None or mode["pedestrians"] < crowd)
+    assert v["headline"]["rule"] and v["headline"]["evidence"]
