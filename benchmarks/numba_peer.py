@@ -39,7 +39,13 @@ import numpy as np
 from benchmarks.baselines import Prepared
 from benchmarks.problem import BATCHES, POINT
 
-__all__ = ["LANES", "coefficients", "numba_default"]
+__all__ = [
+    "LANES", "NUMBA_DEFAULT", "coefficients", "numba_default", "step_float_types", "threads",
+]  # fmt: skip
+
+#: The peer's label in the benchmark tables (its rows' ``tool`` starts so): the default's ratio
+#: to it is the headline figure (:func:`benchmarks.summary.headline`).
+NUMBA_DEFAULT = "numba default step, 64 lanes"
 
 #: Paths per block: the lane loop's trip count (a multiple of :data:`BATCHES`, so lane ``l`` of
 #: every block feeds batch ``l mod 32``, path ``i`` batch ``i mod 32`` as for every peer).
@@ -65,7 +71,8 @@ def coefficients(dt: float, dtype: str) -> np.ndarray:
 
 @cache
 def _kernel():
-    """The compiled loop (numba imported here: the module loads without it)."""
+    """The compiled loop and its step loop (numba imported here: the module loads without
+    it)."""
     import numba as nb
 
     mul = np.uint64(0x2545F4914F6CDD1D)  # xorshift64* (Vigna 2016)
@@ -145,7 +152,7 @@ def _kernel():
                     steps(per_save, c, s, th, v, x, y)
                     save(th, v, x, y, octaves, valid, acc[t, j + 1])
 
-    return run
+    return run, steps
 
 
 _COMPILE_S: dict[str, float] = {}
@@ -153,12 +160,31 @@ _COMPILE_S: dict[str, float] = {}
 
 def _compiled(dtype: str):
     """The kernel, compiled for ``dtype`` (its first compilation in this process timed)."""
-    kern = _kernel()
+    kern = _kernel()[0]
     if dtype not in _COMPILE_S:
         started = time.perf_counter()
         kern(1, 1, 1, 1, coefficients(0.05, dtype), 0, np.zeros((1, 2, BATCHES)))
         _COMPILE_S[dtype] = time.perf_counter() - started
     return kern
+
+
+def step_float_types(dtype: str) -> set[str]:
+    """The floating types numba gave the step loop's arithmetic (every binary operation) for
+    ``dtype``: ``{'float32'}`` for a float32 loop that really is one (the save's
+    renormalisation and sums are float64 in both)."""
+    from numba.core import types
+
+    steps = _kernel()[1]
+    state = [np.ones(LANES, dtype) for _ in range(4)]
+    steps(1, coefficients(0.05, dtype), np.ones(LANES, np.uint64), *state)
+    found: set[str] = set()
+    for sig, res in steps.overloads.items():
+        if str(sig[1].dtype) != dtype:  # (n, coefficients, generators, th, th', x, y)
+            continue
+        for name, ty in res.type_annotation.typemap.items():
+            if "binop" in name and isinstance(ty, types.Float):
+                found.add(str(ty))
+    return found
 
 
 def threads() -> int:

@@ -12,7 +12,11 @@ import math
 import sys
 from pathlib import Path
 
-__all__ = ["blocks", "device_speedup", "headline", "readme_figures", "speed"]
+from benchmarks.numba_peer import NUMBA_DEFAULT
+
+__all__ = [
+    "blocks", "device_speedup", "headline", "headline_sentence", "readme_figures", "speed",
+]  # fmt: skip
 
 NAN = float("nan")
 
@@ -65,6 +69,16 @@ def headline(results: dict) -> dict:
         devices_speedup=device_speedup(results),
     )
     h["vs_numba"] = h["default"] / h["numba"]
+    # the headline: the default against its own algorithm compiled by hand, per dtype
+    for dtype, tail in (("float64", ""), ("float32", "_float32")):
+        d, n = (
+            speed(results, "sdesim default", dtype=dtype),
+            speed(results, NUMBA_DEFAULT, dtype=dtype),
+        )
+        h["default" + tail], h["numba_default" + tail] = d, n
+        h["vs_numba_default" + tail] = d / n
+    m = results.get("machine", {})
+    h["cpu"], h["vector_bits"] = m.get("cpu"), m.get("vector_bits")
     h["vs_jax_3pt"] = h["default"] / h["jax_3pt"]
     ref = next((r for r in results.get("work_precision", []) if r.get("reference")), None)
     if ref is not None:
@@ -144,10 +158,27 @@ def _work_precision_sentence(results: dict) -> str | None:
     return out + "."
 
 
+def headline_sentence(results: dict) -> str:
+    """The verdict: the default against the same step written by hand in numba
+    (:mod:`benchmarks.numba_peer`), float64 and float32, with the CPU and its vector width."""
+    h = headline(results)
+    bits = h.get("vector_bits")
+    cpu = f"{h.get('cpu') or 'an unnamed CPU'} ({bits}-bit vectors)" if bits else h.get("cpu")
+    return (
+        f"**The default step at {_fmt(h['vs_numba_default'], '.2f')}x the same algorithm "
+        f"written by hand in numba** (float64: {_fmt(h['default'])} against "
+        f"{_fmt(h['numba_default'])} path-steps/s; float32: {_fmt(h['default_float32'])} "
+        f"against {_fmt(h['numba_default_float32'])}, "
+        f"{_fmt(h['vs_numba_default_float32'], '.2f')}x), on {cpu}, "
+        f"{results.get('machine', {}).get('cores', '?')} cores, {h['paths']} paths."
+    )
+
+
 def readme_figures(results: dict) -> list[str]:
-    """The README's benchmark sentences, every number from ``results``."""
+    """The README's benchmark sentences, every number from ``results``: the headline first."""
     m = results.get("machine", {})
     lines = [
+        "- " + headline_sentence(results),
         f"- CPU cores: with one CPU device per core the default runs "
         f"{_fmt(device_speedup(results), '.2f')}x as fast on {m.get('cores', '?')} cores as on "
         "one device (float64, 4096 paths, this run).",

@@ -3,7 +3,8 @@ compilation apart, in float64 and (full run) float32, on the same CPU devices or
 
 sdesim's rows are a user's second call (the first compiles; its program cache keeps the
 chunk program); a peer's run is compiled ahead of time and run once.  A numba float32 row is
-kept only if numba typed the kernel's arithmetic float32 (:func:`baselines.kernel_float_types`).
+kept only if numba typed the kernel's arithmetic float32 (:func:`baselines.kernel_float_types`,
+:func:`numba_peer.step_float_types`).
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import dataclasses
 
 from benchmarks import baselines as B
+from benchmarks import numba_peer
+from benchmarks.numba_peer import NUMBA_DEFAULT
 from benchmarks.tools import Run, Tool, tools
 
 __all__ = ["DT", "run", "sizes"]
@@ -76,8 +79,10 @@ def float32_check(tool: Tool, dtype: str) -> str | None:
     """Why a numba row cannot stand as ``dtype`` (its arithmetic is typed otherwise), or None."""
     if tool.needs != "numba":
         return None
-    scheme = "strang" if "Strang" in tool.name else "euler"
-    found = B.kernel_float_types(scheme, dtype)
+    if tool.name.startswith(NUMBA_DEFAULT):
+        found = numba_peer.step_float_types(dtype)
+    else:
+        found = B.kernel_float_types("strang" if "Strang" in tool.name else "euler", dtype)
     return None if found == {dtype} else f"arithmetic typed {sorted(found)}, not {dtype}"
 
 

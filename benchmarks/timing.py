@@ -20,7 +20,7 @@ from typing import Any
 import jax
 import numpy as np
 
-__all__ = ["Timed", "best_of", "cpu_seconds", "machine", "timed"]
+__all__ = ["Timed", "best_of", "cpu_seconds", "machine", "timed", "vector_bits"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,22 @@ def _cpu_model() -> str:
     return platform.processor()
 
 
+def vector_bits() -> int | None:
+    """The widest SIMD registers the CPU has for floats [bits]: 512 (AVX-512F), 256 (AVX), 128
+    (SSE2), from ``/proc/cpuinfo``'s flags; ``None`` where it cannot tell."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return None
+    for line in text.splitlines():
+        if line.startswith("flags"):
+            flags = set(line.split(":", 1)[1].split())
+            for flag, bits in (("avx512f", 512), ("avx", 256), ("sse2", 128)):
+                if flag in flags:
+                    return bits
+    return None
+
+
 def machine() -> dict[str, Any]:
     """The machine and the versions that ran the benchmarks (``results.json['machine']``)."""
     vers: dict[str, Any] = {
@@ -83,6 +99,7 @@ def machine() -> dict[str, Any]:
             vers[mod] = None
     return {
         "cpu": _cpu_model(),
+        "vector_bits": vector_bits(),
         "cores": os.cpu_count(),
         "affinity": len(os.sched_getaffinity(0)),
         "jax_devices": [str(d) for d in jax.devices()],

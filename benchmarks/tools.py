@@ -15,6 +15,7 @@ from typing import Any
 import jax
 
 from benchmarks import baselines as B
+from benchmarks.numba_peer import NUMBA_DEFAULT, numba_default
 from benchmarks.problem import PT, estimate
 from benchmarks.timing import timed
 
@@ -239,6 +240,17 @@ def _loop_tools(ndev: int) -> list[Tool]:
             lambda n, t, h, d, s: B.jax_scan_em_three_point(n, t, h, d, ndev, s),
             pace=3e8,
             quick=True,
+        ),
+        Tool(
+            f"{NUMBA_DEFAULT} ({cores})",
+            "default",
+            "three-point",
+            cores,
+            lambda n, t, h, d, s: numba_default(n, t, h, d, save_every=s),
+            pace=4e8,
+            quick=True,
+            needs="numba",
+            note="the default's algorithm; xorshift64* per lane, not bit-identical across layouts",
         ),
         Tool(
             f"numba prange EM ({cores})",

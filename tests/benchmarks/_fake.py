@@ -51,6 +51,7 @@ def _wp(tool: str, time_s: float, reached: bool, **kw) -> dict:
 
 MACHINE = dict(
     cpu="test cpu",
+    vector_bits=256,
     cores=2,
     affinity=2,
     python="3",
@@ -73,6 +74,9 @@ def _throughput() -> list[dict]:
         _tp("numba prange EM (2 threads)", 16384, 5.5e7),
         _tp("jax lax.scan EM, three-point, poly cos (2 devices)", 16384, 4.4e8),
         _tp("diffrax euler unsafe (2 devices)", 4096, 8e6),
+        _tp("numba default step, 64 lanes (2 threads)", 16384, 4.4e8),
+        _tp("sdesim default (2 devices)", 16384, 3.3e8, "float32"),
+        _tp("numba default step, 64 lanes (2 threads)", 16384, 5.5e8, "float32"),
     ]
 
 

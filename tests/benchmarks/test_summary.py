@@ -34,6 +34,16 @@ def test_headline_from_rows():
     assert h["work_precision_numba_strang_vs_default"] == 4.0
 
 
+def test_the_headline_is_the_default_over_the_numba_peer_of_its_own_step():
+    h = headline(results())
+    assert h["vs_numba_default"] == pytest.approx(2.2e8 / 4.4e8)
+    assert h["vs_numba_default_float32"] == pytest.approx(3.3e8 / 5.5e8)
+    assert (h["cpu"], h["vector_bits"]) == ("test cpu", 256)
+    first = readme_figures(results())[0]
+    assert first.startswith("- **The default step at 0.50x the same algorithm")
+    assert "float32: 3.3e+08 against 5.5e+08, 0.60x), on test cpu (256-bit vectors)" in first
+
+
 def test_headline_without_work_precision_has_no_such_keys():
     r = results()
     del r["work_precision"]
