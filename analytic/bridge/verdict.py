@@ -27,7 +27,15 @@ from analytic.bridge.sensitivity import Sensitivity
 from analytic.bridge.site import Bridge
 from analytic.bridge.sobol import SobolIndices
 
-__all__ = ["BEYOND", "BridgeVerdict", "DecidingInput", "ModeVerdict", "mode_verdict", "short_class"]
+__all__ = [
+    "BEYOND",
+    "BridgeVerdict",
+    "DecidingInput",
+    "ModeVerdict",
+    "mode_verdict",
+    "peak_acceleration",
+    "short_class",
+]
 
 #: The comfort class of a mode with no stationary state (the linear model has no amplitude).
 BEYOND = "beyond the linear range"
@@ -216,7 +224,7 @@ def _word(stable: bool | None) -> str:
     return "not judged" if stable is None else ("stable" if stable else "UNSTABLE")
 
 
-def _peak(
+def peak_acceleration(
     b: Bridge, model: str, s: SynchronyLaw | None, n: float, force_per_walker: float
 ) -> float:
     """The stationary peak acceleration under ``model`` [m/s^2], the worst over the mode's
@@ -306,7 +314,7 @@ def mode_verdict(
         critical_range=_critical_range(model, sensitivity, crit) if judged else None,
         by_model=dict(by_model),
         observed=observed,
-        peak_acceleration_m_s2=_peak(bridge, model, synchrony, n, force_per_walker_n)
+        peak_acceleration_m_s2=peak_acceleration(bridge, model, synchrony, n, force_per_walker_n)
         if judged
         else math.nan,
         required_damping_ratio=_needed(bridge, model, synchrony, n) if judged else math.nan,
