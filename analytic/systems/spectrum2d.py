@@ -9,12 +9,12 @@ the tests': convex and analytic, :math:`\Lambda(0) = 0`, :math:`\Lambda'(0) = \l
 :math:`\Lambda(2)` the mean-square rate, and for even p the p-th moment hierarchy's value.
 
 * **The principal eigenvalue** is the one whose eigenfunction is positive (Krein-Rutman; every
-  other eigenfunction is orthogonal to a positive left eigenfunction, so it changes sign).  The
-  truncated matrix is solved densely while it has at most ``DENSE_UNKNOWNS`` unknowns, and by
-  shift-invert Arnoldi near the value of the previous (smaller) truncation beyond that; the
-  candidates are the real eigenvalues, and the one taken is the largest whose eigenfunction,
-  evaluated on a grid, is positive.  Never the largest real part as such: a truncated
-  first-order operator in a has spurious modes at its edge.
+  other eigenfunction is orthogonal to a positive left eigenfunction, so it changes sign).  A
+  value starts from a dense solve at a small truncation (``COARSE_TRUNCATION``); every larger
+  truncation is solved by shift-invert Arnoldi near the value of the previous one; the one
+  taken is the largest real part among the modes whose eigenfunction's Fejer mean, evaluated
+  on a grid, is positive (:func:`positivity`).  Never the largest real part as such: a
+  truncated first-order operator in a has spurious modes at its edge.
 * **Convergence**: the value at (J, M) is compared with J raised and with M raised; each
   direction that moved by more than ``ATOL + RTOL |value|`` is raised, up to ``MAX_UNKNOWNS``.
 * :math:`\lambda` is the derivative at p = 0 of the truncated principal eigenvalue, by
@@ -61,20 +61,19 @@ __all__ = [
 
 #: The starting (J, M): eq. (8) at gamma = 0.5 has settled there to 1e-12.
 DEFAULT_TRUNCATION = (4, 16)
-#: Dense eigen-solves up to this many unknowns (about 50 ms for a complex matrix on one core).
-DENSE_UNKNOWNS = 400
+#: The dense eigen-solve that starts a value, at most (3, 8): 119 unknowns, 10 ms on one core
+#: (a dense solve at (4, 16) took 100 ms, the rest of a settled value 30 ms).
+COARSE_TRUNCATION = (3, 8)
 #: The largest matrix formed: a sparse LU of the banded matrix stays well under a second.
 MAX_UNKNOWNS = 40_000
 #: A value has settled when both checks moved it by at most ATOL + RTOL |value|: tight enough
 #: that even p meets the hierarchies to 1e-10 and the almost-sure verdict near lambda = 0 holds.
 ATOL = 1e-11
 RTOL = 1e-8
-#: An eigenvalue is real when its imaginary part is below this times (1 + |value|): the
-#: Arnoldi's own accuracy, far below any truncation artefact.
-REAL_RTOL = 1e-8
-#: The eigenfunction counts as positive when its least value on the grid is above this share of
-#: its largest (a positive function, truncated, may dip by rounding; a second mode dips by O(1)).
-POSITIVITY_FLOOR = -1e-6
+#: The eigenfunction counts as positive when the least value of its Fejer mean is above this
+#: share of its largest (where a sharp positive one is nearly 0, its truncated coefficients'
+#: errors may dip it a little; a second mode dips by O(1)).
+POSITIVITY_FLOOR = -1e-3
 #: The stability index is searched for up to this |p|.
 MAX_ABS_P = 64.0
 
@@ -108,44 +107,72 @@ def _unknowns(t: Truncation) -> int:
 
 
 def positivity(vec: np.ndarray, t: Truncation) -> float:
-    """min f / max |f| of the function with coefficients ``vec`` at truncation t on a grid of
-    twice its resolution, after turning it so that its mean (the (0, 0) coefficient) is
-    real positive; -inf for a function of zero mean (never positive)."""
+    """min f / max |f| of the Fejer mean of the function with coefficients ``vec`` at
+    truncation t, on a grid of twice its resolution, after turning it so that its mean (the
+    (0, 0) coefficient) is real positive; -inf for a function of zero mean (never positive).
+
+    The Fejer mean (weights (1 - |j|/(J+1))(1 - |m|/(M+1))) is the truncated series averaged
+    with a positive kernel, so it is positive wherever the function is: the plain truncated
+    series of a sharp positive eigenfunction dips below zero by its Gibbs ripples, which would
+    read as a sign change; a second mode's O(1) sign change survives the averaging."""
     J, M = t
     c = vec.reshape(2 * M + 1, 2 * J + 1)
     mean = c[M, J]
     if abs(mean) <= 1e-14 * np.max(np.abs(c)):
         return -math.inf
-    grid = np.zeros((4 * M + 4, 4 * J + 4), dtype=complex)
     m, j = np.meshgrid(np.arange(-M, M + 1), np.arange(-J, J + 1), indexing="ij")
-    grid[m % grid.shape[0], j % grid.shape[1]] = c * (abs(mean) / mean)
+    fejer = (1.0 - np.abs(j) / (J + 1)) * (1.0 - np.abs(m) / (M + 1))
+    grid = np.zeros((4 * M + 4, 4 * J + 4), dtype=complex)
+    grid[m % grid.shape[0], j % grid.shape[1]] = fejer * c * (abs(mean) / mean)
     f = np.fft.ifft2(grid) * grid.size
     return float(np.min(f.real) / np.max(np.abs(f)))
 
 
-def _eigenpairs(L: sp.csc_array, shift: float | None) -> tuple[np.ndarray, np.ndarray]:
-    """All eigenpairs (dense) or the few nearest ``shift`` (shift-invert Arnoldi; ARPACK raises
+def _eigenpairs(L: sp.csc_array, shift: float | None, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """All eigenpairs (dense) or the k nearest ``shift`` (shift-invert Arnoldi; ARPACK raises
     rather than return unconverged ones)."""
-    if shift is None or L.shape[0] <= DENSE_UNKNOWNS:
+    if shift is None:
         return sl.eig(L.toarray(), check_finite=False)  # type: ignore[no-any-return]
     # off the previous value by a little, so that the factor stays regular if it is exact
     sigma = shift + 1e-7 * (1.0 + abs(shift))
-    vals, vecs = spl.eigs(L, k=8, sigma=sigma, which="LM", tol=1e-13)
+    vals, vecs = spl.eigs(L, k=k, sigma=sigma, which="LM", tol=1e-13)
     return vals, vecs
 
 
-def _principal(L: sp.csc_array, t: Truncation, shift: float | None) -> tuple[float, float]:
-    """(principal eigenvalue, its eigenfunction's positivity) of the truncated matrix."""
-    vals, vecs = _eigenpairs(L, shift)
-    real = np.flatnonzero(np.abs(vals.imag) <= REAL_RTOL * (1.0 + np.abs(vals)))
-    best, best_pos = math.nan, -math.inf
-    for i in real[np.argsort(-vals.real[real])]:
-        pos = positivity(vecs[:, i], t)
-        if pos > POSITIVITY_FLOOR:
-            return float(vals.real[i]), pos
-        if pos > best_pos:
-            best, best_pos = float(vals.real[i]), pos
-    return best, best_pos  # no positive eigenfunction: the caller reports it
+def _principal(
+    L: sp.csc_array, t: Truncation, shift: float | None
+) -> tuple[float, float, np.ndarray]:
+    """(principal eigenvalue, its eigenfunction's positivity, its coefficients) of the
+    truncated matrix: the
+    largest real part among the modes with a positive eigenfunction (looking further from the
+    shift once if none of the nearest is).
+
+    Not only real eigenvalues: near p = -1 an unstable system's principal eigenvalue has a
+    nearly equal second one (eigenfunctions peaked at the stable and at the unstable Floquet
+    direction, the mirror images of Lambda(-2 - p) = Lambda(p) + ...), and the truncation turns
+    the pair into a complex one whose imaginary part, the square root of the truncation error,
+    vanishes only slowly while its real part settles like any other value."""
+    best, best_pos, best_vec = math.nan, -math.inf, np.zeros(L.shape[0], dtype=complex)
+    for k in (8, 24):
+        vals, vecs = _eigenpairs(L, shift, k)
+        for i in np.argsort(-vals.real):
+            pos = positivity(vecs[:, i], t)
+            if pos > POSITIVITY_FLOOR:
+                return float(vals.real[i]), pos, vecs[:, i]
+            if pos > best_pos:
+                best, best_pos, best_vec = float(vals.real[i]), pos, vecs[:, i]
+        if shift is None:
+            break
+    return best, best_pos, best_vec  # no positive eigenfunction: the caller reports it
+
+
+def edge_shares(vec: np.ndarray, t: Truncation) -> tuple[float, float]:
+    """The shares of the coefficients' squared norm at |j| = J and at |m| = M: which
+    direction an unresolved eigenfunction needs more of."""
+    J, M = t
+    w = np.abs(vec.reshape(2 * M + 1, 2 * J + 1)) ** 2
+    total = float(w.sum())
+    return float(w[:, [0, -1]].sum()) / total, float(w[[0, -1], :].sum()) / total
 
 
 class _Solver:
@@ -156,6 +183,7 @@ class _Solver:
         self._cache: dict[Truncation, tuple[sp.csc_array, sp.csc_array]] = {}
         self.positive = True
         self.last: dict[Truncation, float] = {}
+        self.edges: dict[Truncation, tuple[float, float]] = {}
 
     def matrices(self, t: Truncation) -> tuple[sp.csc_array, sp.csc_array]:
         if t not in self._cache:
@@ -163,18 +191,19 @@ class _Solver:
         return self._cache[t]
 
     def moment(self, p: float, t: Truncation, shift: float | None = None) -> float:
-        """The principal eigenvalue at (p, t): dense for small t; otherwise shift-invert near
-        ``shift``, or near the last value found at t, or near a dense solve's at a truncation
-        shrunk to ``DENSE_UNKNOWNS``."""
+        """The principal eigenvalue at (p, t): shift-invert near ``shift``, or near the last
+        value found at t, or near a dense solve's at t shrunk to ``COARSE_TRUNCATION`` (dense
+        at t itself when t is no larger)."""
         if shift is None:
             shift = self.last.get(t)
-        if shift is None and _unknowns(t) > DENSE_UNKNOWNS:
-            coarse = (min(t[0], 3), min(t[1], (DENSE_UNKNOWNS // 7 - 1) // 2))
+        coarse = (min(t[0], COARSE_TRUNCATION[0]), min(t[1], COARSE_TRUNCATION[1]))
+        if shift is None and coarse != t:
             shift = self.moment(p, coarse)
         L0, H = self.matrices(t)
-        value, pos = _principal(sp.csc_array(L0 + p * H), t, shift)
+        value, pos, vec = _principal(sp.csc_array(L0 + p * H), t, shift)
         self.positive = self.positive and pos > POSITIVITY_FLOOR
         self.last[t] = value
+        self.edges[t] = edge_shares(vec, t)
         return value
 
     def lyapunov(self, t: Truncation, shift: float | None = None) -> float:
@@ -213,8 +242,12 @@ def _settle(
         tol = ATOL + RTOL * abs(v)
         da, dp = abs(va - v), abs(vp - v)
         done = da <= tol and dp <= tol and solver.positive
-        # an eigenfunction not yet positive is not resolved in either direction: raise both
-        raise_a, raise_psi = da > tol or not solver.positive, dp > tol or not solver.positive
+        # an eigenfunction not yet positive is not resolved: raise the direction where more
+        # of it sits at the truncation's edge
+        ea, ep = solver.edges.get(t, (1.0, 1.0))
+        unresolved = not solver.positive
+        raise_a = da > tol or (unresolved and ea >= ep)
+        raise_psi = dp > tol or (unresolved and ep >= ea)
         nxt = (ta[0] if raise_a else t[0], tp[1] if raise_psi else t[1])
         big = _unknowns((nxt[0] + max(2, nxt[0] // 2), nxt[1] + max(4, nxt[1] // 2)))
         if done or not adaptive or big > MAX_UNKNOWNS or math.isnan(v):
@@ -234,7 +267,7 @@ def _prepare(system: Any, truncation: Any) -> tuple[_Solver, Truncation]:
 
 def _pick_note(solver: _Solver) -> str:
     if solver.positive:
-        return "principal eigenvalue: the real one with a positive eigenfunction"
+        return "principal eigenvalue: the largest with a positive eigenfunction"
     return (
         "NO positive eigenfunction at some truncation: the value is the most nearly positive "
         "mode's; treat with caution"

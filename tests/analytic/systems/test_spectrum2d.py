@@ -99,6 +99,16 @@ def test_trace_identities(point):
         assert abs(a.moment_exponent - b.moment_exponent - (p + 1) * eta) <= tol
 
 
+def test_negative_p_against_the_hierarchy():
+    """Deep in the tongue (b = 0.5, gamma = 0.1: lambda = +0.058), the mirror of p = 2 is
+    p = -4: Lambda(-4) = Lambda(2) + 3 eta, Lambda(2) from eq. (8)'s own hierarchy."""
+    point = (0.005, 0.5, 0.5, 1.0, 0.1)
+    ours = moment_lyapunov(point, -4.0)
+    theirs = moment_exponent(mathieu(*point), 2)
+    assert ours.converged and theirs.converged
+    assert abs(ours.moment_exponent - theirs.growth_rate - 3 * point[0]) <= 1e-10
+
+
 def test_zero_convex_and_slope():
     """Lambda(0) = 0, convexity on a grid of p, and lambda = Lambda'(0) against a central
     difference of Lambda (error h^2 Lambda''' / 6, far below the tolerance at h = 1e-3)."""
