@@ -15,6 +15,9 @@ The user's API is re-exported here (``__all__``):
   Monte Carlo checks, the forced response in mm;
 * saved runs: :func:`save_run`, :func:`load_run`, :func:`plot_run`.
 
+Importing the package gives jax one CPU device per core, where jax has not started and the
+user has not chosen a count (:func:`sdesim.cores.use_every_core`; a warning where it has).
+
 The rooms behind them: :mod:`sdesim.driver` (the chunked, sharded driver), :mod:`sdesim.schemes`
 and :mod:`sdesim.systems` (the steps), :mod:`sdesim.noise`, :mod:`sdesim.estimators`,
 :mod:`sdesim.discrete`, :mod:`sdesim.validate`, :mod:`sdesim.bridge`, :mod:`sdesim.reproduce`
@@ -35,6 +38,7 @@ from sdesim.bridge import (
     crowd_sweep,
     simulate_crowd,
 )
+from sdesim.cores import use_every_core
 from sdesim.discrete import scheme_growth_rate, system_scheme_growth_rate
 from sdesim.driver import (
     MAX_PHASE_STEP,
@@ -86,3 +90,6 @@ __all__ = [
     "system_scheme_growth_rate",
     "validate",
 ]
+
+# the imports above start no jax backend, so the device count can still be set here
+use_every_core()

@@ -8,7 +8,6 @@ difference.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from collections.abc import Sequence
 
@@ -16,24 +15,9 @@ from analytic._validate import ParameterError
 from sdesim.cli.flags import EXIT_BAD_INPUT, as_typed, resolve_model
 from sdesim.cli.output import Printed
 from sdesim.cli.parser import build_parser
+from sdesim.cores import use_every_core
 
 EXIT_INTERRUPTED = 130
-
-
-def _one_cpu_device_per_core() -> None:
-    """XLA runs this loop on one core per device: give the CPU one device per core (2x here).
-
-    Results do not depend on the number of devices.  Must happen before jax's CPU backend
-    starts; skipped when the user set the device count through XLA_FLAGS.
-    """
-    if "xla_force_host_platform_device_count" in os.environ.get("XLA_FLAGS", ""):
-        return
-    try:
-        import jax
-
-        jax.config.update("jax_num_cpu_devices", os.cpu_count() or 1)  # type: ignore[no-untyped-call]
-    except Exception:  # backend already started (e.g. main() called from a running program)
-        pass
 
 
 def _check_files(a: argparse.Namespace) -> None:
@@ -68,8 +52,8 @@ def _emit(out: Printed, as_json: bool) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``sdesim ARGV``; return the exit status."""
-    if argv is None:
-        _one_cpu_device_per_core()
+    if argv is None:  # the command itself, not a test: one CPU device per core (2x on 2 cores)
+        use_every_core()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
