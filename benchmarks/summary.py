@@ -160,16 +160,22 @@ def _work_precision_sentence(results: dict) -> str | None:
 
 def headline_sentence(results: dict) -> str:
     """The verdict: the default against the same step written by hand in numba
-    (:mod:`benchmarks.numba_peer`), float64 and float32, with the CPU and its vector width."""
+    (:mod:`benchmarks.numba_peer`), float64 and float32 (where the run had it), with the CPU
+    and its vector width."""
     h = headline(results)
     bits = h.get("vector_bits")
-    cpu = f"{h.get('cpu') or 'an unnamed CPU'} ({bits}-bit vectors)" if bits else h.get("cpu")
+    cpu = h.get("cpu") or "an unnamed CPU"
+    f32 = ""
+    if math.isfinite(h["vs_numba_default_float32"]):
+        f32 = (
+            f"; float32: {_fmt(h['default_float32'])} against "
+            f"{_fmt(h['numba_default_float32'])}, {_fmt(h['vs_numba_default_float32'], '.2f')}x"
+        )
     return (
         f"**The default step at {_fmt(h['vs_numba_default'], '.2f')}x the same algorithm "
         f"written by hand in numba** (float64: {_fmt(h['default'])} against "
-        f"{_fmt(h['numba_default'])} path-steps/s; float32: {_fmt(h['default_float32'])} "
-        f"against {_fmt(h['numba_default_float32'])}, "
-        f"{_fmt(h['vs_numba_default_float32'], '.2f')}x), on {cpu}, "
+        f"{_fmt(h['numba_default'])} path-steps/s{f32}), on {cpu}"
+        f"{f' ({bits}-bit vectors)' if bits else ''}, "
         f"{results.get('machine', {}).get('cores', '?')} cores, {h['paths']} paths."
     )
 

@@ -42,6 +42,9 @@ def test_the_headline_is_the_default_over_the_numba_peer_of_its_own_step():
     first = readme_figures(results())[0]
     assert first.startswith("- **The default step at 0.50x the same algorithm")
     assert "float32: 3.3e+08 against 5.5e+08, 0.60x), on test cpu (256-bit vectors)" in first
+    r = results()
+    r["throughput"] = [x for x in r["throughput"] if x["dtype"] == "float64"]
+    assert "path-steps/s), on test cpu (256-bit vectors), 2 cores" in readme_figures(r)[0]
 
 
 def test_headline_without_work_precision_has_no_such_keys():
