@@ -10,8 +10,9 @@ plain estimator's slope of that curve, with its jackknife interval.  Where the w
 ``estimator='auto'``), ``Lambda(p)`` comes from the cloning groups with weights
 ``Q(t+s)^(p/2) / Q(t)^(p/2)`` instead, extrapolated in the population size like the
 mean-square rate's (docs/estimators.md), with ``max(1, (p/2)^2)`` times the paths
-(:func:`cloning_paths`).  The analytic values beside it (even ``p``, or any
-``p`` at gamma = 0) are :func:`analytic.moments.moment_lyapunov_exponent`'s.
+(:func:`cloning_paths`).  The analytic values beside it, for every ``p`` of a 2-D system
+and even ``p`` of any, with the almost-sure exponent and the stability index, are
+:mod:`sdesim.driver.spectrum_analytic`'s.
 """
 
 from __future__ import annotations
@@ -24,14 +25,14 @@ import jax
 import numpy as np
 
 from analytic._validate import ParameterError, check_real
-from analytic.systems import LinearSystem
 from sdesim.driver.config import EnsembleConfig, make_config
 from sdesim.driver.loops import Meter, PowerSums, run_chunks
 from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.points import Points, eq8_points
 from sdesim.driver.runs import CloningRun, choose_estimator, variants
+from sdesim.driver.spectrum_analytic import AnalyticSpectrum, subject_analytic
 from sdesim.driver.steps import StepPart, step_parts, with_step
-from sdesim.driver.subject import Subject, one_subject, subject_of
+from sdesim.driver.subject import one_subject, subject_of
 from sdesim.estimators import (
     GrowthRateEstimate,
     TailDiagnostics,
@@ -50,7 +51,6 @@ __all__ = [
     "moment_spectrum",
     "lyapunov_batch",
     "cloning_paths",
-    "analytic_values",
     "spectrum_estimates",
     "spectrum_of",
     "check_p",
@@ -74,9 +74,16 @@ class SpectrumResult:
     Lambda_mc, Lambda_mc_ci95 : the Monte Carlo ``Lambda(p)`` [1/time] and 95% intervals.
     estimators : per ``p``, ``'plain'`` or ``'robust'`` (cloning), and why in ``reasons``.
     Lambda : the analytic ``Lambda(p)`` (p-th moment hierarchy for even ``p``; ``p / 2`` times
-        Floquet's mean-square rate at gamma = 0), ``None`` where there is none.
-    analytic_method : per ``p``, ``'hierarchy'``, ``'floquet'`` or ``None``.
+        Floquet's mean-square rate at gamma = 0; the angle-phase eigenproblem for any other
+        ``p`` of a 2-D system, :mod:`sdesim.driver.spectrum_analytic`), ``None`` where there is
+        none.
+    analytic_method : per ``p``, ``'exact'``, ``'hierarchy'``, ``'floquet'``, ``'angular'`` or
+        ``None``.
     lyapunov, lyapunov_ci95 : the almost-sure exponent and its 95% interval.
+    lyapunov_analytic : the almost-sure exponent ``Lambda'(0)`` analytically (2-D systems, or
+        gamma = 0), ``None`` where there is none.
+    stability_index : ``delta != 0`` with ``Lambda(delta) = 0`` analytically (2-D systems at
+        gamma > 0), ``None`` where there is none.
     params : the point; ``paths``, ``t_end``, ``dt``, ``seed`` the ensemble.
     paths_per_p : the paths each ``Lambda(p)`` used (:func:`cloning_paths`).
     runtime_s : wall time of the call.
@@ -103,6 +110,8 @@ class SpectrumResult:
     estimates: tuple[GrowthRateEstimate, ...] = field(repr=False, default=())
     lyapunov_estimate: GrowthRateEstimate | None = field(repr=False, default=None)
     system: dict[str, Any] | None = field(repr=False, default=None)
+    lyapunov_analytic: float | None = None
+    stability_index: float | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """What ``sdesim spectrum --json`` prints: the point, Lambda(p) both ways, lambda."""
@@ -114,6 +123,8 @@ class SpectrumResult:
             "Lambda_mc_ci95": [list(c) for c in self.Lambda_mc_ci95],
             "lyapunov": self.lyapunov,
             "lyapunov_ci95": list(self.lyapunov_ci95),
+            "lyapunov_analytic": self.lyapunov_analytic,
+            "stability_index": self.stability_index,
             "error_budget": [e.budget.as_dict() for e in self.estimates],
             "lyapunov_error_budget": (
                 None if self.lyapunov_estimate is None else self.lyapunov_estimate.budget.as_dict()
@@ -152,6 +163,10 @@ class SpectrumResult:
             f"almost-sure exponent lambda = Lambda'(0): {self.lyapunov:+.6f} [{lo:+.6f}, "
             f"{hi:+.6f}] ({self.paths} paths, T = {self.t_end:g}, {self.runtime_s:.3g} s)"
         )
+        if self.lyapunov_analytic is not None:
+            lines.append(f"  analytic: {self.lyapunov_analytic:+.6f}")
+        if self.stability_index is not None:
+            lines.append(f"stability index delta (Lambda(delta) = 0): {self.stability_index:+.6g}")
         return "\n".join(lines)
 
 
@@ -178,81 +193,6 @@ def cloning_paths(paths: int, p: float) -> int:
     the weights' exponent squared.
     """
     return int(paths * max(1.0, (0.5 * p) ** 2))
-
-
-def analytic_values(
-    p: tuple[float, ...], floquet: float | None, moment: Any
-) -> tuple[list[float | None], list[str | None]]:
-    """The analytic ``Lambda(p)`` where there is one: ``0`` at ``p = 0``, ``p / 2`` times
-    Floquet's mean-square rate ``floquet`` at gamma = 0 (every path grows like the top Floquet
-    exponent), and ``moment(p)``, the p-th moment hierarchy's, for even ``p >= 2`` (``None``
-    where there is none of a size that can be solved)."""
-    from analytic.moments import MAX_MOMENT
-
-    values: list[float | None] = []
-    methods: list[str | None] = []
-    for q in p:
-        if q == 0.0:
-            values.append(0.0)
-            methods.append("exact")
-        elif floquet is not None:
-            values.append(0.5 * q * float(floquet))
-            methods.append("floquet")
-        elif (
-            q >= 2
-            and q <= MAX_MOMENT
-            and float(q).is_integer()
-            and int(q) % 2 == 0
-            and (value := moment(int(q))) is not None
-        ):
-            values.append(float(value))
-            methods.append("hierarchy")
-        else:
-            values.append(None)
-            methods.append(None)
-    return values, methods
-
-
-def analytic_spectrum(
-    point: tuple[float, float, float, float, float], p: tuple[float, ...]
-) -> tuple[list[float | None], list[str | None]]:
-    """Eq. (8)'s analytic ``Lambda(p)`` (:func:`analytic_values`)."""
-    from analytic import floquet_growth_rate
-    from analytic.moments import moment_lyapunov_exponent
-
-    eta, omega, b, Omega, gamma = point
-    floquet = float(floquet_growth_rate(eta, omega, b, Omega).growth_rate) if gamma == 0.0 else None
-    return analytic_values(p, floquet, lambda q: moment_lyapunov_exponent(*point, q).growth_rate)
-
-
-def _system_analytic(system: LinearSystem, p: tuple[float, ...]) -> tuple[list, list]:
-    """A system's analytic ``Lambda(p)`` (:func:`analytic_values`): ``p / 2`` times Floquet's
-    rate at gamma = 0, the p-th moment exponent (:func:`analytic.moment_exponent`) for even p."""
-    from analytic import moment_exponent
-    from analytic.systems import floquet
-    from analytic.systems.hierarchy import max_truncation_for
-
-    rate = float(floquet(system).growth_rate) if system.gamma == 0.0 else None
-
-    def moment(q: int) -> float | None:
-        # start at the paper's n = 15, or lower where the p-th moment system would be too big
-        top = max_truncation_for(system.n, q)
-        if top < 1:
-            return None  # no hierarchy of that size: the Monte Carlo alone
-        return moment_exponent(system, q, truncation=min(15, top)).growth_rate
-
-    return analytic_values(p, rate, moment)
-
-
-def _analytic(subject: Subject, p: tuple[float, ...]) -> tuple[list, list]:
-    """The analytic values beside a run: eq. (8)'s where eq. (8)'s step ran, the system's
-    otherwise."""
-    pts = subject.points
-    if pts.structure is None:
-        point = tuple(float(np.asarray(v)[0]) for v in pts.params[:5])
-        return analytic_spectrum(point, p)  # type: ignore[arg-type]
-    assert subject.systems is not None
-    return _system_analytic(subject.systems[0], p)
 
 
 def moment_spectrum(
@@ -323,7 +263,7 @@ def moment_spectrum(
         devices=resolve_devices(devices),
     )
     ((sch, law),) = variants(pts, cfg)
-    exact = (lambda: _analytic(subject, ps)) if analytic else None
+    exact = (lambda: subject_analytic(subject, ps)) if analytic else None
     named = None
     if subject.systems is not None:
         named = {**subject.systems[0].as_dict(), "form": run_form(pts)}
@@ -348,15 +288,15 @@ def spectrum_of(
         ests, kinds, reasons, paths_of, lyap = spectrum_estimates(ps, pts, cfg, sch, law, progress)
         ests = _with_steps(ps, ests, pts, cfg, sch, law)
     none: list[Any] = [None] * len(ps)
-    values, methods = exact() if exact is not None else (none, none)
+    found = exact() if exact is not None else AnalyticSpectrum(none, none, None, None)
     return SpectrumResult(
         p=ps,
         Lambda_mc=tuple(float(e.growth_rate) for e in ests),
         Lambda_mc_ci95=tuple(e.ci95 for e in ests),
         estimators=tuple(kinds),
         reasons=tuple(reasons),
-        Lambda=tuple(values),
-        analytic_method=tuple(methods),
+        Lambda=tuple(found.values),
+        analytic_method=tuple(found.methods),
         lyapunov=float(lyap.growth_rate),
         lyapunov_ci95=lyap.ci95,
         params=dict(pts.labels[0]),
@@ -369,6 +309,8 @@ def spectrum_of(
         estimates=tuple(ests),
         lyapunov_estimate=lyap,
         system=system,
+        lyapunov_analytic=found.lyapunov,
+        stability_index=found.stability_index,
     )
 
 

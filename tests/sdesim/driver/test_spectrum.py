@@ -29,6 +29,19 @@ def test_even_moments_inside_the_monte_carlo_interval(heavy):
         assert lo <= heavy.Lambda[k] <= hi, (p, heavy.Lambda[k], (lo, hi))
 
 
+def test_every_p_inside_the_monte_carlo_interval(heavy):
+    """Issue 28: the analytic column for every p (the angle-phase eigenproblem off the even
+    integers), and lambda analytically, each inside the Monte Carlo's interval."""
+    for p in (-1.0, -0.25, 0.25, 1.0):
+        k = heavy.p.index(p)
+        lo, hi = heavy.Lambda_mc_ci95[k]
+        assert heavy.analytic_method[k] == "angular"
+        assert lo <= heavy.Lambda[k] <= hi, (p, heavy.Lambda[k], (lo, hi))
+    lo, hi = heavy.lyapunov_ci95
+    assert lo <= heavy.lyapunov_analytic <= hi
+    assert 2.0 < heavy.stability_index < 4.0  # Lambda(2) < 0 < Lambda(4)
+
+
 def test_the_slope_at_zero_is_the_almost_sure_exponent(heavy):
     # central difference of Lambda over p = +-0.25 against lambda, each with its interval
     (i, j) = heavy.p.index(-0.25), heavy.p.index(0.25)
