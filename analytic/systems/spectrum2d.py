@@ -219,6 +219,10 @@ class _Solver:
         rhs = np.zeros(L0.shape[0], dtype=complex)
         rhs[i0] = 1.0
         left = spl.splu(sp.csc_array(B)).solve(rhs)
+        # l holds the density's own Fourier coefficients (<l, c> = int rho f for real rho):
+        # a density, so positive once resolved, as a principal eigenfunction is
+        self.positive = self.positive and positivity(left, t) > POSITIVITY_FLOOR
+        self.edges[t] = edge_shares(left, t)
         return float(np.real(np.vdot(left, H[:, [i0]].toarray().ravel())))
 
 
@@ -346,7 +350,9 @@ def lyapunov_exponent(
     """
     solver, t = _prepare(system, truncation)
     value, conv = _settle(solver, lambda tt, s: solver.lyapunov(tt), t, adaptive)
-    note = "Hellmann-Feynman at p = 0: <l, H 1> / <l, 1>, l the stationary density"
+    note = "Hellmann-Feynman at p = 0: <l, H 1> / <l, 1>, l the stationary density" + (
+        "" if solver.positive else "; the density is NOT positive yet: treat with caution"
+    )
     return LyapunovResult(value, value < 0.0, conv, note)
 
 
