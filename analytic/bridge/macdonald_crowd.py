@@ -125,25 +125,40 @@ class MacdonaldMode:
 
     def effective_frequency_hz(self, pedestrians: float) -> float:
         """The mode's frequency [Hz] under ``pedestrians`` walkers: the fixed point of
-        f = f0 sqrt(M / (M + p N m_p(f))), m_p taken at the mode's own frequency.
+        f = G(f) = f0 sqrt(M / (M + p N m_p(f))), m_p taken at the mode's own frequency.
 
-        The iteration contracts by p N |dm_p/df| f / (2 M), a few per cent for any crowd
-        below :attr:`max_pedestrians` (|dm_p/df| is of order m / f_w)."""
+        G contracts by p N |dm_p/df| f / (2 M), a few per cent for any crowd below
+        :attr:`max_pedestrians` (|dm_p/df| is of order m / f_w), so plain iteration gains two
+        digits a step; the secant on f - G(f) from two such steps gains digits
+        superlinearly, to 1e-12 of f0 in three or four evaluations of m_p where plain
+        iteration took seven."""
         n = float(check_positive("pedestrians", pedestrians, allow_zero=True))
-        f0, M, p = self.frequency_hz, self.modal_mass_kg, self.participation
-        f = f0
-        for _ in range(100):
-            total = M + p * n * population_force(f, self.population).added_mass_kg
+        f0 = self.frequency_hz
+        if n == 0.0:
+            return f0
+
+        def residual(f: float) -> float:  # f - G(f)
+            total = self.modal_mass_kg + self.participation * n * self._added_mass(f)
             if total <= 0:
-                break
-            f_new = f0 * math.sqrt(M / total)
-            if abs(f_new - f) <= 1e-11 * f0:
-                return f_new
-            f = f_new
-        raise ParameterError(
-            f"pedestrians = {n:g}: the walkers' added mass leaves the mode no frequency "
-            "(the crowd is too heavy for this mode)"
+                raise ParameterError(
+                    f"pedestrians = {n:g}: the walkers' added mass leaves the mode no "
+                    "frequency (the crowd is too heavy for this mode)"
+                )
+            return f - f0 * math.sqrt(self.modal_mass_kg / total)
+
+        a, ra = f0, residual(f0)
+        b = a - ra  # one plain step
+        for _ in range(50):
+            rb = residual(b)
+            if abs(rb) <= 1e-12 * f0 or rb == ra:
+                return b
+            a, b, ra = b, b - rb * (b - a) / (rb - ra), rb
+        raise ParameterError(  # pragma: no cover - a contraction of a few per cent converges
+            f"pedestrians = {n:g}: the mode's frequency under the crowd did not settle"
         )
+
+    def _added_mass(self, f: float) -> float:
+        return float(population_force(f, self.population).added_mass_kg)
 
     def damping_n_s_m(self, pedestrians: float) -> float:
         """The damping coefficient of eq. (W4), 2 zeta w0 M + p N c_p [N s/m]."""
