@@ -441,8 +441,9 @@ def _root(
     """Brent's method at the larger of the ends' truncations, then Lambda(delta) settled in the
     truncation from there (an even p's ends settle early, a fractional delta may need more),
     and Brent again at the settled truncation if it moved.  delta's own uncertainty is the
-    change of Lambda(delta) over the least slope a convex Lambda allows there,
-    |Lambda(inner)| / |delta - inner| (the chord from the inner end)."""
+    change of Lambda(delta) between the truncations over the bracket's secant slope (positive:
+    Lambda(inner) <= 0 < Lambda(outer); delta may be the inner end itself, as at a point on the
+    mean-square boundary, where delta = 2)."""
     inner, outer = ends
     t = (
         max(inner.convergence.truncation[0], outer.convergence.truncation[0]),
@@ -455,7 +456,7 @@ def _root(
         if conv.truncation == t:
             break
         t = conv.truncation
-    slope = abs(inner.moment_exponent) / abs(delta - inner.p)
+    slope = (outer.moment_exponent - inner.moment_exponent) / abs(outer.p - inner.p)
     ok = conv.converged and inner.converged and outer.converged
     conv = replace(conv, converged=bool(ok))
     note = f"Brent's method on Lambda between p = {lo:g} and {hi:g}; {_pick_note(solver)}"

@@ -164,8 +164,8 @@ class StabilityIndexResult:
     lyapunov : float
         :math:`\\Lambda'(0)`: its sign gives the side of 0 searched.
     difference : float
-        How far :math:`\\delta` moves between the truncation and its checks (from the change in
-        :math:`\\Lambda(\\delta)` over the least slope convexity allows) [1].
+        How far :math:`\\delta` moves between the truncation and its checks (the change in
+        :math:`\\Lambda(\\delta)` over the bracket's secant slope) [1].
     convergence : AngularTruncation
         The truncation of :math:`\\Lambda` at :math:`\\delta` (its differences in 1/s).
     note : str

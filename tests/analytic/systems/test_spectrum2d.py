@@ -9,6 +9,7 @@ import pytest
 
 from analytic import (
     ParameterError,
+    critical_b,
     lyapunov_exponent,
     moment_exponent,
     moment_lyapunov,
@@ -160,6 +161,15 @@ def test_stability_index(point, lo, hi):
     assert r.converged and lo < r.stability_index < hi
     assert abs(moment_lyapunov(point, r.stability_index).moment_exponent) <= 1e-10
     assert r.difference <= 1e-8
+
+
+def test_stability_index_on_the_mean_square_boundary():
+    """At b = critical_b (the mean-square boundary, Lambda(2) = 0) delta is 2: the root may sit
+    at the bracket's inner end."""
+    curve = critical_b(0.005, 0.45, 1.0, 0.3)
+    point = (0.005, 0.45, float(np.ravel(curve.b_crit)[0]), 1.0, 0.3)
+    r = stability_index(point)
+    assert r.converged and abs(r.stability_index - 2.0) <= 1e-6
 
 
 def coupled():
