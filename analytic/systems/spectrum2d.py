@@ -423,7 +423,12 @@ def stability_index(
 
 
 def _brent(solver: _Solver, t: Truncation, lo: float, hi: float) -> float:
-    """The root of Lambda in [lo, hi] at the fixed truncation t."""
+    """The root of Lambda in [lo, hi] at the fixed truncation t; an end where Lambda is 0, or
+    the end nearer 0 where t moved a root at an end just outside (the settling after it says
+    whether that held)."""
+    f_lo, f_hi = solver.moment(lo, t), solver.moment(hi, t)
+    if f_lo * f_hi >= 0.0:
+        return lo if abs(f_lo) <= abs(f_hi) else hi
     return float(brentq(lambda q: solver.moment(q, t), lo, hi, xtol=1e-12, rtol=1e-12))
 
 
