@@ -419,7 +419,7 @@ def stability_index(
     if ends is None:
         note = f"Lambda keeps its sign for 0 < |p| <= {MAX_ABS_P:g} on that side"
         return StabilityIndexResult(None, None, MAX_ABS_P, lam.lyapunov, 0.0, lam.convergence, note)
-    return _root(solver, ends, lam.lyapunov, adaptive)
+    return _root(solver, ends, lam, adaptive)
 
 
 def _brent(solver: _Solver, t: Truncation, lo: float, hi: float) -> float:
@@ -440,7 +440,7 @@ def _settled_at(solver: _Solver, p: float, t: Truncation, adaptive: bool) -> Ang
 def _root(
     solver: _Solver,
     ends: tuple[MomentLyapunovResult, MomentLyapunovResult],
-    lyapunov: float,
+    lam: LyapunovResult,
     adaptive: bool,
 ) -> StabilityIndexResult:
     """Brent's method at the larger of the ends' truncations, then Lambda(delta) settled in the
@@ -462,8 +462,9 @@ def _root(
             break
         t = conv.truncation
     slope = (outer.moment_exponent - inner.moment_exponent) / abs(outer.p - inner.p)
-    ok = conv.converged and inner.converged and outer.converged
+    # the side searched is lambda's sign's: an unsettled lambda leaves delta unsettled too
+    ok = conv.converged and inner.converged and outer.converged and lam.converged
     conv = replace(conv, converged=bool(ok))
     note = f"Brent's method on Lambda between p = {lo:g} and {hi:g}; {_pick_note(solver)}"
     difference = max(conv.difference_a, conv.difference_psi) / slope
-    return StabilityIndexResult(delta, (lo, hi), MAX_ABS_P, lyapunov, difference, conv, note)
+    return StabilityIndexResult(delta, (lo, hi), MAX_ABS_P, lam.lyapunov, difference, conv, note)
