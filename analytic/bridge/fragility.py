@@ -28,12 +28,18 @@ spread).  The modal equation of one crowd is
 
 M_N = M + sum_i m_p,i phi_i^2, and its critical crowd is eq. (S2) of
 :mod:`analytic.bridge.models` (``synchrony_damped``).
+
+The walkers' damping law is the model's (:func:`model_bridge`): the forcing is always the
+synchrony model's phase-locking walkers (no other model has a forcing), and each model of
+:data:`analytic.bridge.models.MODELS` names the damping they carry beside it.  The
+epistemic band redraws the curves over :func:`input_samples`, the estimated inputs drawn
+over the sensitivity study's ranges (:func:`analytic.bridge.sensitivity.input_ranges`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -41,7 +47,8 @@ import numpy as np
 from analytic._validate import ParameterError, check_int, check_positive, check_real
 from analytic.bridge.comfort import COMFORT_CLASSES
 from analytic.bridge.macdonald_crowd import crowd_coefficients
-from analytic.bridge.reader import BridgeFile
+from analytic.bridge.models import MODELS
+from analytic.bridge.reader import BridgeFile, bridge_file_from_dict
 from analytic.bridge.run_inputs import SynchronyLaw
 from analytic.bridge.site import Bridge
 from analytic.bridge.sources import SourceLog, Table, source_texts
@@ -51,9 +58,13 @@ __all__ = [
     "CROWDS",
     "Crowds",
     "FragilityInputs",
+    "MODEL_LAWS",
+    "NOT_SAMPLED",
     "comfort_limits",
     "clopper_pearson",
     "draw_crowds",
+    "input_samples",
+    "model_bridge",
     "read_fragility",
 ]
 
@@ -71,6 +82,41 @@ T_END_S = 300.0
 #: Strogatz et al.'s phase coupling, fitted to the Millennium Bridge's north span; the default
 #: where a file has no [synchrony] table (and so UNSOURCED for any other bridge).
 C_DEFAULT = 16.0
+#: The walkers' damping law each model's fragility runs carry beside the synchrony forcing.
+MODEL_LAWS = {
+    "arup": "Arup's constant k",
+    "combined": "Arup's constant k",
+    "synchrony_damped": "Arup's constant k",
+    "macdonald": "Macdonald's law with the file's kappa",
+    "macdonald_relative": "Macdonald's law, relative velocity (kappa = 0)",
+    "macdonald_absolute": "Macdonald's law, absolute velocity (kappa = 1)",
+    "synchrony": "no walkers' damping",
+}
+#: Estimated inputs the epistemic band does not draw: the file's crowd is the curves' own
+#: variable N, not an input of them.
+NOT_SAMPLED = ("crowd.pedestrians",)
+
+
+def model_bridge(b: Bridge, inputs: FragilityInputs, model: str) -> tuple[Bridge, FragilityInputs]:
+    """The mode ``b`` and fragility inputs with the walkers' damping of ``model`` (one of
+    :data:`analytic.bridge.models.MODELS`, :data:`MODEL_LAWS`): ``arup``, ``combined``,
+    ``synchrony_damped``: the file's constant k (``walker_model = "constant-k"``);
+    ``macdonald``: Macdonald's law per walker with the file's kappa; ``macdonald_relative`` /
+    ``macdonald_absolute``: kappa 0 / 1; ``synchrony``: no walkers' damping (k = 0, no
+    spread).  Its closed form is eq. (S2) on the returned mode's ``crowd_mode()``."""
+    if model not in MODELS:
+        raise ParameterError(f"model = {model!r} is not allowed: must be one of {MODELS}")
+    if model == "synchrony":
+        return replace(b, walker_model="constant-k", pedestrian_k=0.0), replace(
+            inputs, k_sd_n_s_m=0.0
+        )
+    if model.startswith("macdonald"):
+        kappa = {"macdonald_relative": 0.0, "macdonald_absolute": 1.0}.get(
+            model, b.walkers.absolute_share
+        )
+        walkers = replace(b.walkers, absolute_share=kappa)
+        return replace(b, walker_model="macdonald", walkers=walkers), inputs
+    return replace(b, walker_model="constant-k"), inputs
 
 
 def comfort_limits() -> tuple[tuple[str, float, str], ...]:
@@ -260,3 +306,34 @@ def draw_crowds(
         walker_damping_n_s_m=c,
         gait_hz=fw,
     )
+
+
+def input_samples(
+    bf: BridgeFile, mode: str | None, samples: int, seed: int
+) -> tuple[tuple[str, ...], np.ndarray, list[BridgeFile]]:
+    """``samples`` Latin-hypercube draws of mode ``mode``'s estimated inputs, each uniform over
+    its sensitivity range (:func:`analytic.bridge.sensitivity.input_ranges`: the file's
+    ``[sensitivity]``, a documented default, or +-30 %), the file read again at each: the
+    keys drawn, the values (shape ``(samples, keys)``) and the files.  Inputs without a
+    numeric range, and :data:`NOT_SAMPLED`, keep their value."""
+    from scipy.stats import qmc
+
+    from analytic.bridge.sensitivity import input_ranges, with_value
+
+    ranges = [
+        r
+        for r in input_ranges(bf, mode)
+        if r.numeric and r.high > r.low and r.key not in NOT_SAMPLED
+    ]
+    keys = tuple(r.key for r in ranges)
+    u = qmc.LatinHypercube(d=max(len(ranges), 1), seed=np.random.default_rng([seed, 0xE9]))
+    draws = u.random(check_int("samples", samples, lo=1))[:, : len(ranges)]
+    lo, hi = (np.array([getattr(r, e) for r in ranges], float) for e in ("low", "high"))
+    values = lo + (hi - lo) * draws
+    files = []
+    for row in values:
+        data = bf.data
+        for key, v in zip(keys, row, strict=True):
+            data = with_value(data, key, float(v))
+        files.append(bridge_file_from_dict(data, bf.name, bf.path))
+    return keys, values.reshape(len(files), len(keys)), files

@@ -17,6 +17,13 @@ term A sin(Psi - Theta_i + alpha) is P cos Theta_i - Q sin Theta_i with
 P = X cos(alpha) + (X' / Omega) sin(alpha) and Q = (X' / Omega) cos(alpha) - X sin(alpha),
 so that no angle, no arctangent and no sine is evaluated in the loop: 5-10 times the walker
 steps per second of the angle form on a CPU.
+
+Two things keep the work down without changing a number.  The steps run in segments of
+:data:`SEGMENT` inside a while loop that ends a block once every crowd of it is frozen (its
+peak past the cap, so every comfort class is decided), and the walkers are padded to a short
+ladder of sizes (:func:`padded_walkers`), with the chunk fixed at one block a device and the
+phase lag an input rather than a constant, so that a handful of compiled programs serve every
+crowd size and every input sample of a fragility run.
 """
 
 from __future__ import annotations
@@ -37,7 +44,17 @@ from sdesim.driver.mesh import resolve_devices
 from sdesim.driver.programs import PathAxis
 from sdesim.noise import path_key
 
-__all__ = ["BLOCK", "CAP_M_S2", "PAD", "FragilityProgram", "peak_accelerations"]
+__all__ = [
+    "BLOCK",
+    "CAP_M_S2",
+    "LADDER_RATIO",
+    "PAD",
+    "SEGMENT",
+    "FragilityProgram",
+    "padded_walkers",
+    "peak_accelerations",
+    "stack_crowds",
+]
 
 Array = Any  # a jax array
 
@@ -52,20 +69,30 @@ PAD = 8
 #: limit (0.8 m/s^2), where every exceedance is decided, and long before a crowd past its
 #: critical size (negative net damping) overflows.
 CAP_M_S2 = 8.0
+#: Steps a segment of the while loop runs before it asks whether a block is done: 250 steps
+#: (5 s at dt = 0.02 s) make the check's cost nothing beside the steps, and lose at most 5 s of
+#: a block's run once its last crowd froze.
+SEGMENT = 250
+#: The padded walker counts rise by this factor (rounded up to :data:`PAD`): 8, 16, 24, 40, 64,
+#: 96, 144, ...  A compiled program costs about a second on a CPU, a padded walker a share of
+#: a step; at 1.5 a crowd carries 20 % idle walkers on average and a run from 8 to 300 walkers
+#: compiles 8 programs (a factor 2 would save two compilations for 30 % idle walkers).
+LADDER_RATIO = 1.5
 
 
 @dataclass(frozen=True)
 class FragilityProgram:
     """The chunk program: ``steps`` steps of ``dt`` [s] for a chunk of crowds of ``walkers``
     (padded) walkers each; per path its peak |q''| [m/s^2] and its final amplitude [m].
-    ``alpha`` the phase lag [rad], ``gamma`` the phase noise per walker [1/sqrt(s)]."""
+    ``gamma`` the phase noise per walker [1/sqrt(s)], ``cap`` the peak [m/s^2] past which a
+    path is frozen (the phase lag is each crowd's input ``cos_alpha``, ``sin_alpha``)."""
 
     walkers: int
     steps: int
     dt: float
-    alpha: float
     gamma: float
     dtype: str
+    cap: float = CAP_M_S2
 
     def out_layout(self) -> tuple[PathAxis, PathAxis]:
         """(peak acceleration, final amplitude), each ``(paths,)``."""
@@ -80,7 +107,7 @@ class FragilityProgram:
 
             def block(row: Array) -> tuple[Array, Array]:
                 crowd = jax.tree_util.tree_map(lambda a: a[jnp.clip(row, 0, last)], params)
-                return jax.vmap(one, in_axes=(0, None, 0))(crowd, seeds[0], row)
+                return jax.vmap(one, in_axes=(0, None, 0))(crowd, seeds[0], crowd["path"])
 
             peak, amp = jax.lax.map(block, rows)
             return peak.reshape(-1), amp.reshape(-1)
@@ -97,14 +124,17 @@ def _cayley(c: Array, s: Array, d: Array) -> tuple[Array, Array]:
 
 
 def _path(p: FragilityProgram) -> Callable[[Any, Array, Array], tuple[Array, Array]]:
-    """One crowd's path from rest: its peak acceleration and final amplitude."""
+    """One crowd's path from rest: its peak acceleration and final amplitude.  The steps run
+    :data:`SEGMENT` at a time while the crowd is not frozen (under ``vmap``, while any crowd
+    of the block is not); a step past ``p.steps`` or of a frozen crowd keeps the state."""
     dt = p.dt
-    ca, sa = math.cos(p.alpha), math.sin(p.alpha)
     noise = p.gamma * math.sqrt(dt)
+    segments = -(-p.steps // SEGMENT)
 
     def one(crowd: Any, seed: Array, index: Array) -> tuple[Array, Array]:
         g, kap = crowd["force"], crowd["coupling"]
         rc, rs = crowd["rotor_c"], crowd["rotor_s"]
+        ca, sa = crowd["cos_alpha"], crowd["sin_alpha"]
         M, B, K, W = crowd["mass"], crowd["damping"], crowd["stiffness"], crowd["omega"]
         key = path_key(seed, index)
 
@@ -128,23 +158,75 @@ def _path(p: FragilityProgram) -> Callable[[Any, Array, Array], tuple[Array, Arr
                 c1, s1 = _cayley(c1, s1, noise * xi)
             x1, v1 = x + 0.5 * dt * (v + vp), v + 0.5 * dt * (a + a2)
             peak1 = jnp.maximum(peak, jnp.abs(a))
-            frozen = peak > CAP_M_S2  # decided: keep the state finite
+            keep = (peak > p.cap) | (j >= p.steps)  # decided, or past the run: kept finite
             new = (x1, v1, c1, s1, peak1)
-            return tuple(jnp.where(frozen, o, n) for o, n in zip(state, new, strict=True)), None
+            return tuple(jnp.where(keep, o, n) for o, n in zip(state, new, strict=True)), None
+
+        def segment(carry: tuple[Array, tuple[Array, ...]]) -> tuple[Array, tuple[Array, ...]]:
+            i, state = carry
+            state, _ = jax.lax.scan(step, state, i * SEGMENT + jnp.arange(SEGMENT))
+            return i + 1, state
+
+        def going(carry: tuple[Array, tuple[Array, ...]]) -> Array:
+            i, state = carry
+            return (i < segments) & (state[4] <= p.cap)
 
         zero = jnp.zeros((), g.dtype)
         start = (zero, zero, crowd["cos0"], crowd["sin0"], zero)
-        (x, v, _, _, peak), _ = jax.lax.scan(step, start, jnp.arange(p.steps))
+        _, (x, v, _, _, peak) = jax.lax.while_loop(going, segment, (jnp.int32(0), start))
         return peak, jnp.sqrt(x * x + (v / W) ** 2)
 
     return one
 
 
-def _params(crowds: Crowds, dt: float, dtype: str) -> dict[str, np.ndarray]:
+def padded_walkers(n: int) -> int:
+    """The walkers a crowd of ``n`` is padded to: the least of the ladder 8, then each
+    :data:`LADDER_RATIO` times the last rounded up to :data:`PAD`, that holds ``n``."""
+    w = PAD
+    while w < n:
+        w = PAD * math.ceil(w * LADDER_RATIO / PAD)
+    return w
+
+
+def stack_crowds(parts: list[Crowds], walkers: int | None = None) -> Crowds:
+    """The crowds of ``parts`` one after the other, each padded to ``walkers`` (default the
+    largest crowd's) with idle walkers: no force, no coupling, phi 0, at rest."""
+    n = max(c.force_n.shape[1] for c in parts) if walkers is None else walkers
+
+    def cat(name: str, fill: float) -> np.ndarray:
+        arrays = [getattr(c, name) for c in parts]
+        if arrays[0].ndim == 1:
+            return np.concatenate(arrays)
+        return np.concatenate(
+            [np.pad(a, ((0, 0), (0, n - a.shape[1])), constant_values=fill) for a in arrays]
+        )
+
+    stiff = {c.stiffness_n_m for c in parts}
+    if len(stiff) != 1:
+        raise ParameterError("stack_crowds: the crowds must be on one mode (one stiffness)")
+    fills = dict(
+        force_n=0.0,
+        coupling_per_m_s=0.0,
+        natural_rad_s=0.0,
+        phase0=0.0,
+        phi=0.0,
+        walker_damping_n_s_m=0.0,
+        gait_hz=0.0,
+        mass_kg=0.0,
+        damping_n_s_m=0.0,
+        omega_rad_s=0.0,
+    )
+    return Crowds(stiffness_n_m=stiff.pop(), **{k: cat(k, v) for k, v in fills.items()})
+
+
+def _params(
+    crowds: Crowds, dt: float, alpha: np.ndarray, width: int, dtype: str
+) -> dict[str, np.ndarray]:
     """The program's inputs from a :class:`~analytic.bridge.fragility.Crowds`, the walkers
-    padded to a multiple of :data:`PAD` with idle ones (no force, no coupling, at rest)."""
+    padded to ``width`` with idle ones (no force, no coupling, at rest); ``alpha`` the phase
+    lag of each crowd [rad], shape ``(crowds,)``."""
     k, n = crowds.force_n.shape
-    pad = ((0, 0), (0, -n % PAD))
+    pad = ((0, 0), (0, width - n))
 
     def walkers(a: np.ndarray, fill: float) -> np.ndarray:
         return np.pad(a, pad, constant_values=fill).astype(dtype)
@@ -160,6 +242,9 @@ def _params(crowds: Crowds, dt: float, dtype: str) -> dict[str, np.ndarray]:
         "damping": crowds.damping_n_s_m.astype(dtype),
         "stiffness": np.full(k, crowds.stiffness_n_m, dtype=dtype),
         "omega": crowds.omega_rad_s.astype(dtype),
+        "path": np.arange(k, dtype=np.uint32),  # the noise's key: the crowd's own index
+        "cos_alpha": np.cos(alpha).astype(dtype),
+        "sin_alpha": np.sin(alpha).astype(dtype),
     }
 
 
@@ -167,10 +252,10 @@ class _Peaks:
     """The paths' peak accelerations and final amplitudes, chunk by chunk (the tail's extra
     paths dropped): what :func:`sdesim.driver.loops.drive` fills."""
 
-    label, unit, offset = "sdesim fragility", "fragility chunk", 0
+    label, unit = "sdesim fragility", "fragility chunk"
 
     def __init__(self, paths: int):
-        self.done, self.total = 0, paths
+        self.done, self.total, self.offset = 0, paths, 0
         self.peak: list[np.ndarray] = []
         self.amplitude: list[np.ndarray] = []
 
@@ -185,14 +270,20 @@ def peak_accelerations(
     *,
     t_end_s: float,
     dt_s: float,
-    alpha_rad: float,
+    alpha_rad: float | np.ndarray,
     gamma: float = 0.0,
     seed: int = 0,
     dtype: str = "float64",
     devices: Any = None,
+    cap_m_s2: float = CAP_M_S2,
+    walkers: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Each crowd's peak lateral acceleration at the antinode over ``t_end_s`` from rest
-    [m/s^2] (capped near :data:`CAP_M_S2`) and its final amplitude [m], shape ``(crowds,)``."""
+    [m/s^2] and its final amplitude [m], shape ``(crowds,)``.  A crowd whose peak passes
+    ``cap_m_s2`` is frozen there (its peak is then the first step's past the cap).
+    ``alpha_rad``: the phase lag [rad], one or one a crowd; ``walkers``: pad every crowd to
+    this many walkers (default :func:`padded_walkers` of the crowd's size), so that runs of
+    different sizes share one compiled program."""
     k, n = crowds.force_n.shape
     w = float(np.max(crowds.omega_rad_s))
     fastest = float(np.max(np.abs(crowds.natural_rad_s)))
@@ -204,13 +295,24 @@ def peak_accelerations(
     steps = max(1, round(t_end_s / dt_s))
     if steps * n * k > 1e12:
         raise ParameterError(f"{steps * n * k:.2g} walker-steps: more than the 1e12 allowed")
+    width = padded_walkers(n) if walkers is None else walkers
+    if width < n or width % PAD:
+        raise ParameterError(f"walkers = {width} must be a multiple of {PAD} and hold {n}")
     devs = resolve_devices(devices)
-    unit = BLOCK * len(devs)
-    chunk = unit * max(1, -(-k // unit))
-    program = FragilityProgram(n + (-n % PAD), steps, float(dt_s), float(alpha_rad), gamma, dtype)
-    acc = _Peaks(k)
+    chunk = BLOCK * len(devs)
+    program = FragilityProgram(width, steps, float(dt_s), gamma, dtype, float(cap_m_s2))
+    alpha = np.broadcast_to(np.asarray(alpha_rad, float), (k,))
+    peaks, amps = [], []
     with jax.enable_x64(dtype == "float64"):
-        params = _params(crowds, dt_s, dtype)
+        params = _params(crowds, dt_s, alpha, width, dtype)
         seeds = np.array([seed], np.uint32)
-        drive(acc, program, devs, params, seeds, chunk, Meter(), progress=False)
-    return np.concatenate(acc.peak), np.concatenate(acc.amplitude)
+        # one chunk of crowds a call, the last padded by repeating its last crowd: every
+        # call has the same shapes, so one compiled program serves every run of this width
+        for first in range(0, k, chunk):
+            rows = np.minimum(np.arange(first, first + chunk), k - 1)
+            acc = _Peaks(min(chunk, k - first))
+            part = {name: a[rows] for name, a in params.items()}
+            drive(acc, program, devs, part, seeds, chunk, Meter(), progress=False)
+            peaks.append(np.concatenate(acc.peak))
+            amps.append(np.concatenate(acc.amplitude))
+    return np.concatenate(peaks), np.concatenate(amps)

@@ -7,6 +7,7 @@ these after it."""
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -53,59 +54,106 @@ def _critical_lines(ax: Any, r: BridgeReport, top: float) -> None:
             ax.axvspan(o.stable, o.unstable, color="0.6", alpha=0.35, lw=0, label="observed onset")
 
 
+#: The fragility page's classes: Okabe and Ito's colour-blind-safe palette (bluish green,
+#: orange, vermillion: apart under deuteranopia and protanopia), a marker each.
+_FRAGILITY_STYLE = (("#009E73", "o"), ("#E69F00", "s"), ("#D55E00", "^"))
+#: The page's smallest type [pt].
+_SMALL = 7
+
+
+def _onset(r: BridgeReport) -> Any:
+    """The selected mode's observed onset (stable and unstable crowds), or None."""
+    for row in r.onsets.rows if r.onsets is not None else ():
+        if row.mode == r.bridge.mode:
+            return row.observed
+    return None
+
+
+def _fragility_top(r: BridgeReport) -> float:
+    """The fragility page's last crowd: past the fine grid and the observed onset."""
+    fr, onset = r.fragility, _onset(r)
+    assert fr is not None
+    last = float(fr.grid.get("fine", fr.pedestrians)[-1])
+    return max(last * 1.15, onset.unstable * 1.1 if onset is not None else 0.0)
+
+
 def fragility_panel(ax: Any, r: BridgeReport) -> None:
-    """P(peak > each comfort limit | N) with its exact 95 % band, against the models'
-    critical crowds and the observed onset."""
+    """P(peak > each comfort limit | N): the counts with their exact 95 % intervals, the
+    lognormal fit drawn smooth, its sampling band (bootstrap) and its epistemic band (the
+    estimated inputs redrawn) apart, the closed form and the observed onset."""
     fr = r.fragility
     assert fr is not None
     n = np.asarray(fr.pedestrians, float)
-    step = float(np.min(np.diff(n))) if n.size > 1 else 1.0
-    for i, ((name, limit, _), colour) in enumerate(zip(fr.limits, _CLASS_COLOURS, strict=True)):
+    onset, top = _onset(r), _fragility_top(r)
+    x = np.linspace(1.0, top, 400)
+    for i, ((name, limit, _), (colour, marker)) in enumerate(
+        zip(fr.limits, _FRAGILITY_STYLE, strict=True)
+    ):
         p, ci = fr.probability(i), np.array(fr.ci95(i))
-        x = n + (i - 1) * 0.12 * step  # the classes side by side at each crowd
-        ax.plot(x, p, "-", color=colour, lw=1.2)
+        tag = name.split("(")[-1].rstrip(")")
+        f = fr.fits[i] if fr.fits else None
+        if fr.epistemic and not fr.epistemic[i].reason:
+            lo, hi = fr.epistemic[i].envelope(x)
+            ax.fill_between(x, lo, hi, color=colour, alpha=0.12, lw=0)
+        if f is not None and f.fitted:
+            lo, hi = f.band(x)
+            ax.fill_between(x, lo, hi, color=colour, alpha=0.35, lw=0)
+            ax.plot(x, f.probability(x), "-", color=colour, lw=1.4)
+            fit = f"theta {f.theta:.0f}, beta {f.beta:.2f}"
+        else:
+            fit = "not fitted" if f is not None else "no fit"
         ax.errorbar(
-            x,
-            p,
-            yerr=[p - ci[:, 0], ci[:, 1] - p],
-            fmt="o",
-            ms=3,
-            color=colour,
-            capsize=2,
-            elinewidth=0.8,
-            label=f"a > {limit:g} m/s$^2$ (worse than {name})",
-        )
-    _critical_lines(ax, r, n[-1])
-    ax.set_xlim(0, n[-1] * 1.02)
+            n, p, yerr=[p - ci[:, 0], ci[:, 1] - p], fmt=marker, ms=3.5, color=colour,
+            mfc="white", capsize=1.5, elinewidth=0.7, lw=0,
+            label=f"a > {limit:g} m/s$^2$ (worse than {tag}): {fit}",
+        )  # fmt: skip
+    ax.fill_between([], [], color="0.5", alpha=0.35, lw=0, label="sampling band (bootstrap 95 %)")
+    ax.fill_between([], [], color="0.5", alpha=0.12, lw=0, label="inputs band (estimates redrawn)")
+    n_star = fr.critical_pedestrians_theory
+    if math.isfinite(n_star) and n_star <= top:
+        ax.axvline(n_star, color="k", ls="--", lw=0.9, label=f"closed form, eq. S2 ({n_star:.0f})")
+    if onset is not None:
+        ax.axvspan(onset.stable, onset.unstable, color="#56B4E9", alpha=0.35, lw=0,
+                   label=f"observed onset ({onset.stable:g}-{onset.unstable:g})")  # fmt: skip
+    ax.set_xlim(0, top)
     ax.set_ylim(-0.02, 1.02)
-    ax.set_xlabel("walkers on the span, N")
-    ax.set_ylabel("P(peak lateral acceleration > limit | N)")
+    ax.set_xlabel("walkers on the span, N", fontsize=8)
+    ax.set_ylabel("P(peak lateral acceleration > limit | N)", fontsize=8)
+    ax.tick_params(labelsize=_SMALL)
     ax.set_title(
-        f"(e) {fr.mode}: fragility curves, {fr.crowds} random crowds a size,\n"
-        "exact 95% intervals (Clopper-Pearson; the classes offset sideways to be read)",
+        f"(e) {fr.mode}: fragility under the headline model, {fr.model_key}\n"
+        "points: share of random crowds, exact 95 % intervals; lines: lognormal fits",
         fontsize=9,
     )
-    ax.legend(fontsize=5.5, loc="lower right", framealpha=0.9)
+    ax.legend(fontsize=_SMALL, loc="lower right", framealpha=0.9)
 
 
 def peaks_panel(ax: Any, r: BridgeReport) -> None:
-    """The crowds' peak accelerations (5, 50 and 95 % points) against the comfort limits."""
+    """The crowds' peak accelerations (5, 50 and 95 % points) against the comfort limits;
+    past the largest limit (the linear model's range) shaded, not drawn as numbers."""
     fr = r.fragility
     assert fr is not None
     n = np.asarray(fr.pedestrians, float)
-    q = np.percentile(fr.peaks, [5, 50, 95], axis=1)
-    ax.fill_between(n, q[0], q[2], color="0.8", lw=0, label="5-95 % of crowds")
-    ax.semilogy(n, q[1], "k-", lw=1.2, label="median crowd")
-    for (_, limit, _), colour in zip(fr.limits, _CLASS_COLOURS, strict=True):
-        ax.axhline(limit, color=colour, lw=0.8, ls="--", label=f"{limit:g} m/s$^2$")
-    ax.set_xlim(0, n[-1] * 1.02)
-    ax.set_ylim(0.5 * float(max(q[0].min(), 1e-4)), 12.0)
-    ax.set_xlabel("walkers on the span, N")
-    ax.set_ylabel("peak lateral acceleration [m/s$^2$]")
-    ax.set_title(
-        f"(f) peak over {fr.inputs.t_end_s:g} s from rest (capped at 8 m/s$^2$)", fontsize=9
-    )
-    ax.legend(fontsize=5.5, loc="lower right", framealpha=0.9)
+    q = np.nanpercentile(fr.peaks, [5, 50, 95], axis=1)
+    edge = max(lim for _, lim, _ in fr.limits)
+    shown = np.where(q <= edge, q, np.nan)  # beyond the linear range: no number
+    ax.fill_between(n, q[0], np.minimum(q[2], edge), where=q[0] <= edge, color="0.75", lw=0,
+                    label="5-95 % of crowds")  # fmt: skip
+    ax.semilogy(n, shown[1], "k-", marker=".", lw=1.2, label="median crowd")
+    floor = 0.5 * float(max(np.nanmin(q[0]), 1e-4))
+    ax.axhspan(edge, 3.0 * edge, color="0.35", alpha=0.25, lw=0)
+    ax.text(0.02 * _fragility_top(r), edge * 1.6, f"beyond the linear range (> {edge:g} m/s$^2$): shaded, not a number",
+            fontsize=8, va="center")  # fmt: skip
+    for (name, limit, _), (colour, _) in zip(fr.limits, _FRAGILITY_STYLE, strict=True):
+        tag = name.split("(")[-1].rstrip(")")
+        ax.axhline(limit, color=colour, lw=1.0, ls="--", label=f"{limit:g} m/s$^2$ (end of {tag})")
+    ax.set_xlim(0, _fragility_top(r))
+    ax.set_ylim(floor, 3.0 * edge)
+    ax.set_xlabel("walkers on the span, N", fontsize=8)
+    ax.set_ylabel("peak lateral acceleration [m/s$^2$]", fontsize=8)
+    ax.tick_params(labelsize=_SMALL)
+    ax.set_title(f"(f) peak over {fr.inputs.t_end_s:g} s from rest, {fr.model_key}", fontsize=9)
+    ax.legend(fontsize=_SMALL, loc="lower right", framealpha=0.9)
 
 
 def _fragility_note(r: BridgeReport) -> str:
@@ -113,34 +161,59 @@ def _fragility_note(r: BridgeReport) -> str:
     assert fr is not None
     w, s = fr.walkers, fr.walkers["synchrony"]
     n = fr.critical_pedestrians_theory
+    onset = _onset(r)
 
     def law(k: str, unit: str) -> str:
         return f"N({w[k]['mean']:g}, {w[k]['sd']:g}) {unit}"
 
-    return "\n".join(
-        [
-            "Model: the synchrony model of Strogatz et al. (2005) with the walkers' damping "
-            f"({w['damping']['walker_model']}), one random crowd a path;",
-            f"its closed-form critical crowd (eq. S2, docs/bridge.md) is {n:.0f} walkers.",
-            f"Walkers: mass {law('mass_kg', 'kg')}, gait {law('gait_frequency_hz', 'Hz')}, "
-            f"pendulum {law('pendulum_length_m', 'm')}, uniform on the span;",
-            f"G = {s['G_n']:g} N, C = {s['C_per_m_s']:g} 1/(m s), sigma = {s['sigma_rad_s']:g} "
-            "rad/s; every source in the JSON's fragility.walkers.",
-            "Limits: the lateral comfort classes of Setra (2006) and HiVoSS (2008), as quoted.",
-            f"{len(fr.pedestrians)} sizes x {fr.crowds} crowds x {fr.inputs.t_end_s:g} s, "
-            f"{fr.runtime_s:.0f} s of computing.",
+    lines = [
+        f"Headline model: {fr.model}; its closed form (eq. S2) is "
+        + (f"{n:.0f} walkers." if math.isfinite(n) else "none."),
+        f"Walkers: mass {law('mass_kg', 'kg')}, gait {law('gait_frequency_hz', 'Hz')}, "
+        f"pendulum {law('pendulum_length_m', 'm')}, uniform on the span; G = {s['G_n']:g} N, "
+        f"C = {s['C_per_m_s']:g} 1/(m s), sigma = {s['sigma_rad_s'] / (2 * math.pi):.3g} Hz.",
+    ]
+    if onset is not None and fr.fits:
+        at = [
+            f"{nm.split('(')[-1].rstrip(')')} {float(f.probability(onset.stable)):.2f}"
+            for (nm, _, _), f in zip(fr.limits, fr.fits, strict=True)
+            if f.fitted
         ]
-    )
+        lines.append(
+            f"At the observed stable crowd ({onset.stable:g}) the fits give P(exceed) = "
+            + ", ".join(at)
+            + ": a curve far left of the onset band is this model's pessimism, not the bridge's."
+        )
+    lines += [
+        "Lognormal fit per class by maximum likelihood; sampling band: 200 bootstrap replicates "
+        "(crowds resampled within each size); inputs band: the",
+        f"estimated inputs redrawn over their sensitivity ranges "
+        f"({fr.epistemic[0].samples if fr.epistemic else 0} draws, "
+        f"{fr.epistemic[0].crowds if fr.epistemic else 0} crowds a size; the range, not a 95 % "
+        "interval). Limits: Setra (2006) and HiVoSS (2008), as quoted.",
+        f"{len(fr.pedestrians)} sizes (adaptive), {int(fr.trials.sum())} crowds x "
+        f"{fr.inputs.t_end_s:g} s, {fr.runtime_s:.0f} s of computing. Sources: the JSON's "
+        "fragility.walkers.",
+    ]
+    return textwrap.fill(" ".join(lines), 140)
+
+
+def _fragility_table(fr: Any) -> str:
+    """The fit table as the text report prints it (:meth:`Fragility.table`)."""
+    return "\n".join(fr.table()) if fr.fits else ""
 
 
 def fragility_page(r: BridgeReport) -> Any:
-    """The fragility page: the curves, the peaks, and what they were drawn from."""
+    """The fragility page: the curves, the peaks, the fits' table and what they were drawn
+    from."""
     fig = plt.figure(figsize=(8.27, 11.69))
-    fig.subplots_adjust(top=0.95, bottom=0.12, left=0.11, right=0.95)
-    gs = fig.add_gridspec(2, 1, height_ratios=[1.3, 1.0], hspace=0.3)
+    fig.subplots_adjust(top=0.95, bottom=0.24, left=0.11, right=0.95)
+    gs = fig.add_gridspec(2, 1, height_ratios=[1.4, 1.0], hspace=0.28)
     fragility_panel(fig.add_subplot(gs[0]), r)
     peaks_panel(fig.add_subplot(gs[1]), r)
-    fig.text(0.08, 0.02, _fragility_note(r), fontsize=6, va="bottom", wrap=True)
+    fig.text(0.06, 0.125, _fragility_table(r.fragility), fontsize=_SMALL, va="bottom",
+             family="monospace")  # fmt: skip
+    fig.text(0.06, 0.015, _fragility_note(r), fontsize=_SMALL, va="bottom")
     return fig
 
 

@@ -106,3 +106,63 @@ def test_the_synchrony_law_without_a_synchrony_table_is_checked(key, value, matc
     with pytest.raises(ParameterError, match=f"fragility.{key} = .*{match}") as err:
         read_fragility(bf)
     assert "\n" not in str(err.value) and len(str(err.value)) < 300
+
+
+@pytest.mark.parametrize(
+    "model, law, kappa, k",
+    [
+        ("arup", "constant-k", 0.0, 300.0),
+        ("combined", "constant-k", 0.0, 300.0),
+        ("synchrony_damped", "constant-k", 0.0, 300.0),
+        ("synchrony", "constant-k", 0.0, 0.0),
+        ("macdonald", "macdonald", 0.0, 300.0),
+        ("macdonald_relative", "macdonald", 0.0, 300.0),
+        ("macdonald_absolute", "macdonald", 1.0, 300.0),
+    ],
+)
+def test_each_model_names_the_walkers_damping_law(model, law, kappa, k):
+    from analytic.bridge.fragility import model_bridge
+    from analytic.bridge.models import synchrony_damped_critical_pedestrians
+
+    bf = read_bridge_file(NORTH)
+    b, inp = model_bridge(bf.modes[0], replace(read_fragility(bf), k_sd_n_s_m=20.0), model)
+    assert (b.walker_model, b.walkers.absolute_share, b.pedestrian_k) == (law, kappa, k)
+    assert inp.k_sd_n_s_m == (0.0 if model == "synchrony" else 20.0)
+    # everything else is the file's mode
+    assert (b.modal_mass_kg, b.damping_ratio) == (
+        bf.modes[0].modal_mass_kg,
+        bf.modes[0].damping_ratio,
+    )
+    n = synchrony_damped_critical_pedestrians(b.crowd_mode(), inp)
+    assert 10 < n < 400
+
+
+def test_an_unknown_model_is_refused():
+    from analytic.bridge.fragility import model_bridge
+
+    bf = read_bridge_file(NORTH)
+    with pytest.raises(ParameterError, match="model = 'hof'"):
+        model_bridge(bf.modes[0], read_fragility(bf), "hof")
+
+
+def test_the_input_samples_fill_each_range_once_per_stratum():
+    from analytic.bridge.fragility import NOT_SAMPLED, input_samples
+    from analytic.bridge.sensitivity import input_ranges
+
+    bf = read_bridge_file(NORTH)
+    keys, values, files = input_samples(bf, None, 8, seed=0)
+    ranges = {r.key: r for r in input_ranges(bf)}
+    assert "modes[0].damping_ratio" in keys and "crowd.pedestrian_k_n_s_m" in keys
+    assert not set(NOT_SAMPLED) & set(keys) and values.shape == (8, len(keys)) == (
+        len(files),
+        len(keys),
+    )
+    for j, key in enumerate(keys):
+        lo, hi = ranges[key].low, ranges[key].high
+        # a Latin hypercube: one draw in each eighth of the range
+        strata = np.floor((values[:, j] - lo) / (hi - lo) * 8).astype(int)
+        assert sorted(strata) == list(range(8)), key
+    i = keys.index("modes[0].damping_ratio")
+    assert [f.modes[0].damping_ratio for f in files] == pytest.approx(values[:, i])
+    again = input_samples(bf, None, 8, seed=0)[1]
+    np.testing.assert_array_equal(values, again)

@@ -107,3 +107,32 @@ def test_a_crowd_does_not_depend_on_the_others_or_the_padding():
 def test_a_step_too_coarse_for_the_mode_is_refused():
     with pytest.raises(ParameterError, match="fragility.dt_s"):
         peak_accelerations(_crowds(), t_end_s=10.0, dt_s=0.5, alpha_rad=ALPHA)
+
+
+def test_a_lower_cap_only_freezes_what_passed_it():
+    """Frozen past the cap, a crowd keeps a peak past it; one that never reaches it runs the
+    whole time, so its peak is the same to the bit as under the default cap (the while loop
+    that stops a frozen block changes no number)."""
+    c = _crowds(k=6, n=PAD)
+    full, _ = peak_accelerations(c, t_end_s=40.0, dt_s=0.02, alpha_rad=ALPHA)
+    cap = float(np.median(full))
+    low, _ = peak_accelerations(c, t_end_s=40.0, dt_s=0.02, alpha_rad=ALPHA, cap_m_s2=cap)
+    below = full <= cap
+    assert below.any() and (~below).any()
+    np.testing.assert_array_equal(low[below], full[below])
+    assert np.all(low[~below] > cap) and np.all(low[~below] <= full[~below])
+
+
+def test_a_crowd_padded_or_stacked_with_a_larger_one_keeps_its_peak():
+    from sdesim.bridge.fragility_paths import padded_walkers, stack_crowds
+
+    small, big = _crowds(k=2, n=5, seed=1), _crowds(k=2, n=20, seed=2)
+    alone, _ = peak_accelerations(small, t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA)
+    both, _ = peak_accelerations(
+        stack_crowds([small, big]), t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA, walkers=24
+    )
+    # idle walkers add zeros to the sums: equal to the last bits of a longer reduction
+    np.testing.assert_allclose(both[:2], alone, rtol=1e-12)
+    assert [padded_walkers(n) for n in (1, 8, 9, 17, 25, 41)] == [8, 8, 16, 24, 40, 64]
+    with pytest.raises(ParameterError, match="walkers = 12"):
+        peak_accelerations(big, t_end_s=1.0, dt_s=0.02, alpha_rad=ALPHA, walkers=12)
