@@ -23,7 +23,9 @@ the tests': convex and analytic, :math:`\Lambda(0) = 0`, :math:`\Lambda'(0) = \l
   :math:`\lambda = \langle l, H1\rangle / \langle l, 1\rangle` (Khasminskii's formula), from one
   sparse solve; no finite difference.
 * :math:`\delta \ne 0` solves :math:`\Lambda(\delta) = 0` on the side of 0 opposite to the sign
-  of :math:`\lambda`: bracketed by doubling p, then Brent's method at the bracket's truncation.
+  of :math:`\lambda`: bracketed by doubling p, then Brent's method at the bracket's truncation,
+  and :math:`\Lambda(\delta)` settled in the truncation at :math:`\delta` itself (Brent again
+  if that moved it).  gamma = 0 and n != 2 are refused (:func:`~analytic.systems.angular.angular_operator`).
 """
 
 from __future__ import annotations
