@@ -36,6 +36,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import brentq
 
+from analytic._validate import ParameterError
 from analytic.bridge.crowd import (
     CrowdMode,
     arup_critical_pedestrians,
@@ -145,7 +146,7 @@ def model_bridge(bridge: Bridge, model: str) -> Bridge:
     Macdonald's walkers with the model's kappa for the three Macdonald models, no damping
     (k = 0, constant) for ``synchrony`` alone; the file's own law for the others."""
     if model not in MODELS:
-        raise ValueError(f"model = {model!r}: must be one of {MODELS}")
+        raise ParameterError(f"model = {model!r} is not allowed: must be one of {MODELS}")
     if model == "synchrony":
         return replace(bridge, walker_model="constant-k", pedestrian_k=0.0)
     if model in _KAPPA:
