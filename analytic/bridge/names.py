@@ -34,6 +34,7 @@ _INPUTS = {
     "lambda": "coherent share lambda [-]",
     "step_frequency_hz": "lateral step frequency [Hz]",
     "absolute_share": "Hof's law reading kappa [-]",
+    "walker_model": "walkers' damping law",
     "G_n": "walker's force G [N]",
     "C_per_m_s": "phase-locking gain C [1/(m s)]",
     "sigma_rad_s": "walkers' frequency spread sigma [rad/s]",

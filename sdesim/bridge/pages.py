@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from analytic.bridge.names import input_name, model_name
+from sdesim.bridge.pdf import PALETTE
 from sdesim.plots import plt
 
 if TYPE_CHECKING:
@@ -225,14 +227,32 @@ def _ratio(v: float, base: float) -> float:
 _NONE_AT = 300.0
 
 
+def _tornado_reach(r: BridgeReport, top: int = 8) -> float:
+    """The largest change [%] any tornado draws: every panel shares the axis it sets."""
+    s = r.sensitivity
+    assert s is not None
+    rows = {row.range.key: row for row in s.rows}
+    reach = 10.0
+    for m in _tornado_models(r):
+        base = s.base.get(m, math.nan)
+        if not math.isfinite(base):
+            continue
+        for key, _ in s.ranking(m)[:top]:
+            reach = max(reach, *(abs(_ratio(e, base)) for e in rows[key].critical_pedestrians[m]))
+    return 1.1 * reach
+
+
 def tornado_panel(ax: Any, r: BridgeReport, model: str, top: int = 8) -> None:
     """One model's tornado: the critical crowd at each end of each estimated input's range,
-    as a change from its value with every input at the file's, the largest swings on top."""
+    as a change from its value with every input at the file's, the largest swings on top;
+    inputs by their names and units (:func:`analytic.bridge.names.input_name`)."""
     s = r.sensitivity
     assert s is not None
     base = s.base.get(model, math.nan)
     ranked = s.ranking(model)[:top]
-    name = f"{model}: N* = {base:.0f} at the file's values" if math.isfinite(base) else model
+    name = model_name(model)
+    if math.isfinite(base):
+        name += f": N* = {base:.0f} walkers at the file's values"
     ax.set_title(name, fontsize=8, loc="left")
     if not ranked or not math.isfinite(base):
         why = "no critical crowd at the file's values" if ranked else "no estimated input moves it"
@@ -244,14 +264,14 @@ def tornado_panel(ax: Any, r: BridgeReport, model: str, top: int = 8) -> None:
     for y, (key, _) in enumerate(reversed(ranked)):
         row = rows[key]
         lo, hi = row.critical_pedestrians[model]
-        for end, colour in zip((lo, hi), ("tab:blue", "tab:red"), strict=True):
-            ax.barh(y, _ratio(end, base), color=colour, alpha=0.75, height=0.6)
+        for end, colour in zip((lo, hi), ("#0072B2", "#D55E00"), strict=True):
+            ax.barh(y, _ratio(end, base), color=colour, alpha=0.8, height=0.6)
             if not math.isfinite(end):
-                ax.text(_NONE_AT, y, " none", va="center", fontsize=5.5)
-        labels.append(f"{key}\n[{_end(row.range.low)}, {_end(row.range.high)}]")
-    ax.set_yticks(range(len(ranked)), labels, fontsize=5.5)
+                ax.text(_NONE_AT, y, " none", va="center", fontsize=7)
+        labels.append(f"{input_name(key)}\n{_end(row.range.low)} to {_end(row.range.high)}")
+    ax.set_yticks(range(len(ranked)), labels, fontsize=7)
     ax.axvline(0.0, color="k", lw=0.8)
-    ax.tick_params(axis="x", labelsize=6)
+    ax.tick_params(axis="x", labelsize=7)
     ax.grid(True, axis="x", lw=0.3, alpha=0.5)
 
 
@@ -275,46 +295,69 @@ def sobol_panel(ax: Any, r: BridgeReport) -> None:
         t = np.array(s.total_order)
         ci = np.array(s.total_order_ci95).T
         err = np.clip(np.abs(ci - t), 0, None) if s.samples else None
-        ax.barh(y, t, height=width, xerr=err, label=s.model, alpha=0.8, error_kw={"lw": 0.6})
-    ax.set_yticks(range(len(keys)), keys, fontsize=5.5)
+        colour = PALETTE.get(s.model)
+        ax.barh(
+            y,
+            t,
+            height=width,
+            xerr=err,
+            label=model_name(s.model),
+            color=colour,
+            alpha=0.85,
+            error_kw={"lw": 0.6},
+        )
+    ax.set_yticks(range(len(keys)), [input_name(k) for k in keys], fontsize=7)
     ax.set_xlim(0, 1.2)
     ax.set_xlabel(
-        "share of the variance of 1/N* an input explains with its interactions", fontsize=6
+        "share of the variance of 1/N* an input explains with its interactions", fontsize=7
     )
-    ax.tick_params(axis="x", labelsize=6)
-    ax.legend(fontsize=5.5, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    ax.tick_params(axis="x", labelsize=7)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.3, -0.25), ncol=2)
+
+
+def _tornado_models(r: BridgeReport) -> tuple[str, ...]:
+    """The models a tornado is drawn for: :data:`TORNADO_MODELS` and the headline model."""
+    head = r.verdict.headline.model if r.verdict is not None else None
+    return TORNADO_MODELS + ((head,) if head and head not in TORNADO_MODELS else ())
 
 
 def sensitivity_page(r: BridgeReport) -> Any:
-    """The sensitivity page: a tornado per model (one input at a time), then the Sobol
-    indices (all inputs together), in one column."""
+    """The sensitivity page: a tornado per model (one input at a time) on one shared axis,
+    then the Sobol indices (all inputs together), in one column."""
     s = r.sensitivity
     assert s is not None
-    sizes = [max(2, len(s.ranking(m)[:8])) for m in TORNADO_MODELS]
+    models = _tornado_models(r)
+    sizes = [max(2, len(s.ranking(m)[:8])) for m in models]
     sizes.append(max(3, len({k for x in r.sobol or () for k in x.inputs})))
     fig = plt.figure(figsize=(8.27, 11.69))
-    fig.subplots_adjust(top=0.92, bottom=0.05, left=0.3, right=0.85, hspace=0.9)
+    fig.subplots_adjust(top=0.92, bottom=0.08, left=0.34, right=0.95, hspace=0.9)
     gs = fig.add_gridspec(len(sizes), 1, height_ratios=sizes)
-    for k, m in enumerate(TORNADO_MODELS):
+    reach = _tornado_reach(r)
+    for k, m in enumerate(models):
         ax = fig.add_subplot(gs[k])
         tornado_panel(ax, r, m)
+        ax.set_xlim(-reach, reach)
     ax.set_xlabel(
-        "change of the critical crowd N* [%] (blue: input at its low end, red: high)", fontsize=6
+        "change of the critical crowd N* [%] (blue: input at its low end, vermilion: high)",
+        fontsize=7,
     )
     sobol_panel(fig.add_subplot(gs[-1]), r)
     fig.suptitle(
-        f"(g) {s.mode}: each estimated input over its range, one at a time (tornado), and all\n"
-        "together (Sobol); ranges from the file's [sensitivity] table or the default +-30 %",
+        f"(g) {s.mode}: each estimated input over its range, one at a time (tornado, one axis "
+        "for all),\nand all together (Sobol); ranges from the file's [sensitivity] table or "
+        "the default +-30 %",
         fontsize=9,
     )
     return fig
 
 
-def write_bridge_pages(report: BridgeReport, path: str | Path) -> list[Path]:
+def write_bridge_pages(report: BridgeReport, path: str | Path, design: Any = None) -> list[Path]:
     """The report's pages: the first (:func:`sdesim.bridge.pdf.plot_bridge`), then the
-    fragility and sensitivity pages where the report has them.  A PDF holds them all; a PNG
-    (or any one-page format) gets one file a page, ``NAME-fragility.png`` and
-    ``NAME-sensitivity.png`` beside ``NAME.png``.  Returns the files written."""
+    fragility and sensitivity pages where the report has them, then the ``design`` chart
+    (an :class:`analytic.bridge.design.DesignChart`) where given.  A PDF holds them all; a
+    PNG (or any one-page format) gets one file a page, ``NAME-fragility.png``,
+    ``NAME-sensitivity.png`` and ``NAME-design.png`` beside ``NAME.png``.  Returns the files
+    written."""
     from matplotlib.backends.backend_pdf import PdfPages
 
     from sdesim._io import save_figure, write_atomic
@@ -326,6 +369,10 @@ def write_bridge_pages(report: BridgeReport, path: str | Path) -> list[Path]:
         figs["fragility"] = fragility_page(report)
     if report.sensitivity is not None:
         figs["sensitivity"] = sensitivity_page(report)
+    if design is not None:
+        from sdesim.bridge.design_chart import plot_design_chart
+
+        figs["design"] = plot_design_chart(design)
     try:
         if path.suffix.lower() == ".pdf":
 

@@ -57,7 +57,8 @@ def add_bridge(sub: Any) -> None:
         type=Path,
         default=None,
         metavar="PATH",
-        help="critical crowd against the lateral frequency 0.3-2 Hz per model (PDF, PNG)",
+        help="critical crowd against the lateral frequency 0.3-2 Hz per model (PDF, PNG; "
+        "also the last page of --plot)",
     )
     add_common(p)
     p.set_defaults(handler=bridge)
@@ -85,15 +86,19 @@ def bridge(a: argparse.Namespace) -> Printed:
         studies=studies,
     )
     after: dict[str, Any] = {}
+    design = None
+    if a.design_chart is not None:  # drawn alone and as the PDF's last page
+        from analytic.bridge.design import design_chart
+
+        design = design_chart(report.file, a.mode)
     if a.plot:
         after["plot"] = str(a.plot)
-        pages = write_bridge_pages(report, a.plot)
+        pages = write_bridge_pages(report, a.plot, design)
         if len(pages) > 1:
             after["plot_pages"] = [str(p) for p in pages]
-    if a.design_chart is not None:
-        from analytic.bridge.design import design_chart
+    if design is not None:
         from sdesim.bridge.design_chart import plot_design_chart
 
-        plot_design_chart(design_chart(report.file, a.mode), a.design_chart)
+        plot_design_chart(design, a.design_chart)
         after["design_chart"] = str(a.design_chart)
     return Printed(report, after=after)
