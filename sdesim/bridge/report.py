@@ -84,6 +84,9 @@ class BridgeReport:
         The selected mode's fragility curves (None: not run, ``--fragility``).
     sensitivity : Sensitivity or None
         The selected mode's one-at-a-time study (None: not run, ``--sensitivity``).
+    other_sensitivity : tuple of Sensitivity
+        Every other mode's, over its own estimated inputs, for the headline model alone
+        (what its verdict reads).
     sobol : tuple of SobolIndices or None
         Its variance-based indices per model (None: not run).
     verdict : BridgeVerdict or None
@@ -105,6 +108,7 @@ class BridgeReport:
     onsets: OnsetTable | None = None
     fragility: Fragility | None = None
     sensitivity: Sensitivity | None = None
+    other_sensitivity: tuple[Sensitivity, ...] = ()
     sobol: tuple[SobolIndices, ...] | None = None
     verdict: BridgeVerdict | None = None
 
@@ -156,6 +160,10 @@ class BridgeReport:
         if self.sensitivity is not None:
             out["sensitivity"] = self.sensitivity.as_dict()
             out["sensitivity_summary"] = self.sensitivity.summary()
+            out["sensitivity_other_modes"] = {
+                o.mode: {"rows": o.as_dict(), "summary": o.summary()}
+                for o in self.other_sensitivity
+            }
         if self.sobol is not None:
             out["sobol"] = [s.as_dict() for s in self.sobol]
         return out
@@ -363,12 +371,18 @@ def _studies(
         out["fragility"] = fragility_curves(
             f,
             bridge.mode,
+            model=headline,
             critical=crowds_to_pass(f, bridge.mode, by),
             progress=progress is not None,
         )
     if studies.sensitivity:
         oat = one_at_a_time(f, bridge.mode, progress=progress)
         out["sensitivity"] = oat
+        out["other_sensitivity"] = tuple(
+            one_at_a_time(f, b.mode, models=(headline,), progress=progress)
+            for b in f.modes
+            if b.mode != bridge.mode
+        )
         models = SOBOL_MODELS + ((headline,) if headline not in SOBOL_MODELS else ())
         out["sobol"] = sobol_study(
             f, oat, models=models, n=studies.sobol_samples, progress=progress
@@ -435,8 +449,12 @@ def _verdict(
     studies: dict[str, Any],
 ) -> BridgeVerdict:
     """Every mode's verdict under the ``headline`` model (chosen on the onsets held and the
-    file's), the selected mode's with its studies (they ran on it alone)."""
+    file's), each with its one-at-a-time study where it ran, the selected mode's with the
+    Sobol indices too."""
     onsets = observed_onsets(f.path, f.data)
+    studied = {o.mode: o for o in studies.get("other_sensitivity", ())}
+    if "sensitivity" in studies:
+        studied[selected] = studies["sensitivity"]
     verdicts = []
     for b, m, crowds in zip(f.modes, modes, by, strict=True):
         own = b.mode == selected
@@ -448,7 +466,7 @@ def _verdict(
                 f.synchrony,
                 m.force_per_walker_n,
                 observed=onsets.get(b.mode),
-                sensitivity=studies.get("sensitivity") if own else None,
+                sensitivity=studied.get(b.mode),
                 sobol=studies.get("sobol") if own else None,
             )
         )
