@@ -49,6 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sdesim import noise as noise_mod  # noqa: E402
 from sdesim import schemes  # noqa: E402
+from sdesim.cores import vector_bits  # noqa: E402
 from sdesim.driver import mesh, programs  # noqa: E402
 from sdesim.driver.config import TimeGrid  # noqa: E402
 from sdesim.model import Params  # noqa: E402
@@ -326,7 +327,14 @@ def parts(base: Variant, hashed: Any, add_step: Any, short: Any) -> list[Variant
 HISTORY = [
     Variant("default"),
     Variant("XLA's default options", options=None),
-    Variant("XLA's 256-bit vectors", options=dict(mesh.CPU_OPTIONS)),
+    # the width the package did not choose for this CPU (mesh.compiler_options): 256 on
+    # AVX-512, 512 on AVX2
+    Variant(
+        "the other vector width (512 or 256)",
+        options=dict(mesh.CPU_OPTIONS)
+        if vector_bits() == 512
+        else {**mesh.CPU_OPTIONS, **mesh.CPU_FLOAT64_OPTIONS},
+    ),
     Variant("no copy-insertion region analysis", options=dict(mesh.CPU_FLOAT64_OPTIONS)),
     Variant("real four-array rotor state", scheme=RealRotor()),
     Variant("decode by converted comparisons", noise=ComparisonDecode()),

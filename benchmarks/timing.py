@@ -20,6 +20,8 @@ from typing import Any
 import jax
 import numpy as np
 
+from sdesim.cores import vector_bits
+
 __all__ = ["Timed", "best_of", "cpu_seconds", "machine", "timed", "vector_bits"]
 
 
@@ -67,22 +69,6 @@ def _cpu_model() -> str:
     except OSError:
         pass
     return platform.processor()
-
-
-def vector_bits() -> int | None:
-    """The widest SIMD registers the CPU has for floats [bits]: 512 (AVX-512F), 256 (AVX), 128
-    (SSE2), from ``/proc/cpuinfo``'s flags; ``None`` where it cannot tell."""
-    try:
-        text = Path("/proc/cpuinfo").read_text()
-    except OSError:
-        return None
-    for line in text.splitlines():
-        if line.startswith("flags"):
-            flags = set(line.split(":", 1)[1].split())
-            for flag, bits in (("avx512f", 512), ("avx", 256), ("sse2", 128)):
-                if flag in flags:
-                    return bits
-    return None
 
 
 def machine() -> dict[str, Any]:

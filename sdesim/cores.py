@@ -13,10 +13,12 @@ of devices (tests/sdesim/test_sharding.py), so the choice changes only the speed
 
 from __future__ import annotations
 
+import functools
 import os
 import warnings
+from pathlib import Path
 
-__all__ = ["README_LINE", "FewerDevicesThanCores", "use_every_core"]
+__all__ = ["README_LINE", "FewerDevicesThanCores", "use_every_core", "vector_bits"]
 
 #: What the README tells a user to run first (``README.md``, "Many devices, GPUs and hosts").
 README_LINE = 'jax.config.update("jax_num_cpu_devices", os.cpu_count())'
@@ -58,3 +60,22 @@ def use_every_core() -> str:
         stacklevel=2,
     )
     return "started"
+
+
+@functools.cache
+def vector_bits() -> int | None:
+    """The widest SIMD registers this CPU has for floats [bits]: 512 (AVX-512F), 256 (AVX),
+    128 (SSE2), from ``/proc/cpuinfo``'s flags; ``None`` where it cannot tell (not Linux, not
+    x86).  The chunk programs' vector width is chosen by it
+    (:func:`sdesim.driver.mesh.compiler_options`)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return None
+    for line in text.splitlines():
+        if line.startswith("flags"):
+            flags = set(line.split(":", 1)[1].split())
+            for flag, bits in (("avx512f", 512), ("avx", 256), ("sse2", 128)):
+                if flag in flags:
+                    return bits
+    return None

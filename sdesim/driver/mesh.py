@@ -20,6 +20,7 @@ from jax.sharding import Mesh, NamedSharding
 from jax.sharding import PartitionSpec as P
 
 from analytic._validate import ParameterError, check_int
+from sdesim.cores import vector_bits
 
 __all__ = [
     "resolve_devices",
@@ -116,18 +117,23 @@ CPU_OPTIONS: dict[str, Any] = {
     # step: no copy a step)
     "xla_cpu_copy_insertion_use_region_analysis": True,
 }
-#: For float64 programs only: 512-bit vectors where the CPU has them (XLA's default is 256),
-#: the default run 1.3-1.5x shorter.  Not for float32, whose results move in the last bit
-#: with the width (measured; float64's do not).
+#: For float64 programs on CPUs with 512-bit vectors (AVX-512) only: XLA's default is 256, and
+#: 512 made the default run 1.3-1.5x shorter there.  On an AVX2 CPU the two widths ran the
+#: default equally fast (benchmarks/step_parts.py, "XLA's 256-bit vectors": 1.00x wall, 1.03x
+#: CPU on a 2-core AMD EPYC), so the width follows the CPU (:func:`sdesim.cores.vector_bits`).
+#: Not for float32, whose results move in the last bit with the width (measured; float64's
+#: do not).
 CPU_FLOAT64_OPTIONS: dict[str, Any] = {"xla_cpu_prefer_vector_width": 512}
 
 
 def compiler_options(devices: tuple[Any, ...], dtype: str) -> dict[str, Any] | None:
     """The options a chunk program of ``dtype`` compiles with: :data:`CPU_OPTIONS` (and
-    :data:`CPU_FLOAT64_OPTIONS` for float64) on CPU devices, none on others."""
+    :data:`CPU_FLOAT64_OPTIONS` for float64 where the CPU has 512-bit vectors) on CPU
+    devices, none on others."""
     if not all(d.platform == "cpu" for d in devices):
         return None
-    return {**CPU_OPTIONS, **(CPU_FLOAT64_OPTIONS if dtype == "float64" else {})}
+    wide = dtype == "float64" and vector_bits() == 512
+    return {**CPU_OPTIONS, **(CPU_FLOAT64_OPTIONS if wide else {})}
 
 
 def clear_cache() -> None:

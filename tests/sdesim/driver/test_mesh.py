@@ -13,11 +13,14 @@ from sdesim.driver import mesh
 ETA = 0.005
 
 
-def test_options_are_for_cpu_devices_and_the_vector_width_for_float64_only():
+@pytest.mark.parametrize("bits", [512, 256, None])
+def test_options_are_for_cpu_devices_and_the_vector_width_for_float64_on_avx512(monkeypatch, bits):
+    monkeypatch.setattr(mesh, "vector_bits", lambda: bits)
     cpu, gpu = SimpleNamespace(platform="cpu"), SimpleNamespace(platform="gpu")
     f64 = mesh.compiler_options((cpu, cpu), "float64")
     f32 = mesh.compiler_options((cpu,), "float32")
-    assert f64 == {**mesh.CPU_OPTIONS, **mesh.CPU_FLOAT64_OPTIONS}
+    wide = mesh.CPU_FLOAT64_OPTIONS if bits == 512 else {}
+    assert f64 == {**mesh.CPU_OPTIONS, **wide}
     assert f32 == mesh.CPU_OPTIONS and "xla_cpu_prefer_vector_width" not in f32
     assert mesh.compiler_options((cpu, gpu), "float64") is None
 
