@@ -74,3 +74,47 @@ def test_the_verdict_comes_first_and_the_top_level_stable_is_the_bridges(short_r
     crowd = mode["critical_pedestrians"]
     assert mode["stable"] is (crowd is None or mode["pedestrians"] < crowd)
     assert v["headline"]["rule"] and v["headline"]["evidence"]
+
+
+def test_the_sensitivity_covers_every_modes_inputs_for_its_verdict(
+    cheap_grids, monkeypatch, tmp_path
+):
+    import re
+
+    import sdesim.bridge.report as report
+    from tests.sdesim.bridge.conftest import EXAMPLES
+
+    # the four-mode file at one gamma (the assessment per gamma is not what is tested)
+    text = (EXAMPLES / "millennium.toml").read_text()
+    path = tmp_path / "millennium.toml"
+    path.write_text(re.sub(r"(?m)^gammas = .*$", "gammas = [0.1]", text))
+
+    from analytic.bridge.sensitivity import Sensitivity, SensitivityRow, input_ranges
+
+    calls = []
+
+    def recorded(f, mode, **kw):  # the study's wiring, not its numbers (test_sensitivity.py)
+        calls.append((mode, kw.get("models")))
+        rows = tuple(SensitivityRow(x) for x in input_ranges(f, mode))
+        return Sensitivity(f.mode(mode).mode, {"macdonald_relative": 100.0}, rows)
+
+    monkeypatch.setattr(report, "one_at_a_time", recorded)
+    monkeypatch.setattr(report, "sobol_study", lambda *a, **k: ())
+    r = assess_bridge(
+        path,
+        check=False,
+        synchrony=False,
+        response=False,
+        studies=report.Studies(sensitivity=True),
+    )
+    modes = r.file.mode_names
+    assert [c[0] for c in calls] == [modes[0], *modes[1:]]
+    head = r.verdict.headline.model
+    assert all(c[1] == (head,) for c in calls[1:])
+    # each mode's verdict reads its own inputs: modes[1]'s damping ratio moves modes[1] only
+    keys = {o.mode: {row.range.key for row in o.rows} for o in r.other_sensitivity}
+    assert (
+        "modes[1].damping_ratio" in keys[modes[1]]
+        and "modes[1].damping_ratio" not in keys[modes[2]]
+    )
+    assert set(json.loads(to_json(r.as_dict()))["sensitivity_other_modes"]) == set(modes[1:])
