@@ -29,6 +29,12 @@ def add_validate(sub: Any) -> None:
         help="run exactly --paths a point (no looks); default: run each point until its "
         "interval is at most half the analytic rate's size, within the budget",
     )
+    p.add_argument(
+        "--no-almost-sure",
+        action="store_true",
+        help="skip the almost-sure exponent's check (default: lambda by Monte Carlo, one more "
+        "fixed ensemble of --paths a point, against analytic.lyapunov_exponent for 2-D points)",
+    )
     p.add_argument("--plot", type=Path, default=None)
     add_common(p)
     p.set_defaults(handler=validate)
@@ -55,6 +61,7 @@ def validate(a: argparse.Namespace) -> Printed:
         max_paths=a.max_paths,
         max_seconds=a.max_seconds,
         adaptive=not a.fixed,
+        almost_sure=not a.no_almost_sure,
     )
     result = Validation(tuple(checks), **settings, adaptive=not a.fixed)
     after = {"plot": str(plot_validation(checks, a.plot))} if a.plot else {}

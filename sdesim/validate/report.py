@@ -42,6 +42,8 @@ class PointCheck:
     checks: dict[str, Any] | None = None
     result: SimulationResult | None = field(default=None, repr=False, compare=False)
     system: dict[str, Any] | None = None  # a system's name, dimension, parameters
+    # the almost-sure exponent's check (sdesim.validate.almost_sure.almost_sure_check)
+    almost_sure: dict[str, Any] | None = None
 
     @property
     def point(self) -> tuple[float, ...]:
@@ -87,6 +89,7 @@ class PointCheck:
             out["error_budget"] = self.result.estimate.budget.as_dict()
         if self.system is not None:
             out["system"] = self.system
+        out["almost_sure"] = self.almost_sure
         return out
 
     def format(self) -> str:
@@ -96,8 +99,20 @@ class PointCheck:
             f"{self.label}: Monte Carlo {self.mc_rate:+.6f} "
             f"[{lo:+.6f}, {hi:+.6f}] ({self.mc_estimator}, {self.paths} paths), analytic "
             f"{self.analytic_rate:+.6f} ({self.analytic_method}): {self.verdict}, z = "
-            f"{self.z:+.2f}\n  {self.diagnosis}"
+            f"{self.z:+.2f}\n  {self.diagnosis}{_almost_sure_line(self.almost_sure)}"
         )
+
+
+def _almost_sure_line(a: dict[str, Any] | None) -> str:
+    """The almost-sure check in one line (after a newline), or nothing."""
+    if a is None:
+        return ""
+    lo, hi = a["mc_ci95"]
+    exact = a["analytic_lyapunov"]
+    ref = "none" if exact is None else f"{exact:+.6f} ({a['analytic_method']})"
+    z = "" if a["z"] is None else f", z = {a['z']:+.2f}"
+    head = f"\n  almost-sure lambda: Monte Carlo {a['mc_lyapunov']:+.6f} [{lo:+.6f}, {hi:+.6f}]"
+    return f"{head}, analytic {ref}: {a['diagnosis']}{z}"
 
 
 @dataclass(frozen=True)
@@ -118,6 +133,12 @@ class Validation:
         """How many points agree, are undecided, disagree."""
         return {v: sum(c.verdict == v for c in self.checks) for v in VERDICTS}
 
+    @property
+    def verdicts_almost_sure(self) -> dict[str, int]:
+        """The same count for the almost-sure exponent's checks (those run)."""
+        ran = [c.almost_sure for c in self.checks if c.almost_sure is not None]
+        return {v: sum(a["verdict"] == v for a in ran) for v in VERDICTS}
+
     def as_dict(self) -> dict[str, Any]:
         return {
             "points": [c.as_dict() for c in self.checks],
@@ -128,13 +149,15 @@ class Validation:
             "noise": self.noise,
             "seed": self.seed,
             "verdicts": self.verdicts,
+            "verdicts_almost_sure": self.verdicts_almost_sure,
             "adaptive": self.adaptive,
             "paths_used": [c.paths for c in self.checks],
         }
 
     def format(self) -> str:
         counts = ", ".join(f"{k}: {v}" for k, v in self.verdicts.items())
-        return f"{format_table(self.checks)}\n{counts}"
+        lam = ", ".join(f"{k}: {v}" for k, v in self.verdicts_almost_sure.items())
+        return f"{format_table(self.checks)}\n{counts}\nalmost-sure lambda: {lam}"
 
 
 def _columns(checks: Sequence[PointCheck]) -> list[str]:
@@ -168,6 +191,8 @@ def format_table(checks: Sequence[PointCheck]) -> str:
             f"{c.analytic_method:>9} | {c.verdict:>9} {z:>5} {sign:>8}"
         )
         lines.append(f"{'':>33}{c.diagnosis}")
+        if c.almost_sure is not None:
+            lines.append(f"{'':>33}{_almost_sure_line(c.almost_sure).strip()}")
     return "\n".join(lines)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from sdesim.validate.almost_sure import almost_sure_check, analytic_lyapunov, mc_lyapunov
 from sdesim.validate.checks import diagnose
 from sdesim.validate.points import DEFAULT_POINTS
 from sdesim.validate.report import PointCheck
@@ -60,7 +61,13 @@ def _note_agreement(s: Any, r: Any, a: AnalyticRate, verdict: str) -> str:
 
 
 def _check(
-    s: Any, r: Any, a: AnalyticRate, run: dict[str, Any], seed: int, scale: float
+    s: Any,
+    r: Any,
+    a: AnalyticRate,
+    run: dict[str, Any],
+    seed: int,
+    scale: float,
+    almost_sure: dict[str, Any] | None = None,
 ) -> PointCheck:
     """One point's :class:`PointCheck` (its disagreement diagnosed on both sides); ``scale``
     stretches its interval to the family-wise level (:func:`family_scale`)."""
@@ -88,6 +95,7 @@ def _check(
         result=r,
         system=r.system,
         diagnosis=diagnosis,
+        almost_sure=almost_sure,
         **extra,
     )
 
@@ -107,6 +115,7 @@ def validate(
     max_paths: int | None = None,
     max_seconds: float | None = None,
     adaptive: bool = True,
+    almost_sure: bool = True,
 ) -> list[PointCheck]:
     """Compare the Monte Carlo rate with the analytic one at each point; test both sides where
     they disagree.
@@ -121,6 +130,8 @@ def validate(
         :func:`~sdesim.validate.verdicts.precision_targets` of the analytic rates.
     max_paths, max_seconds : the budget (default ``32 paths`` per point and 240 s).
     adaptive : ``False`` runs a fixed ensemble of ``paths`` (no looks).
+    almost_sure : also check the almost-sure exponent (:mod:`~sdesim.validate.almost_sure`):
+        one more fixed ensemble of ``paths`` a point, ``PointCheck.almost_sure``.
 
     Returns
     -------
@@ -150,8 +161,33 @@ def validate(
     results = simulate_subjects(subjects, paths=paths, seed=seed, **run, **seq)
     checks = []
     scale = family_scale(len(subjects))
-    for s, r, a in zip(subjects, results, refs, strict=True):
-        checks.append(_check(s, r, a, run, seed, scale))
+    lyap = (
+        _almost_sure(subjects, refs, {**run, "paths": paths}, seed, scale, note)
+        if almost_sure
+        else None
+    )
+    for i, (s, r, a) in enumerate(zip(subjects, results, refs, strict=True)):
+        checks.append(_check(s, r, a, run, seed, scale, None if lyap is None else lyap[i]))
         if checks[-1].verdict == "disagree":
             note(f"disagreement at {s.params}: tested both sides")
     return checks
+
+
+def _almost_sure(
+    subjects: Sequence[Any],
+    refs: Sequence[AnalyticRate],
+    run: dict[str, Any],
+    seed: int,
+    scale: float,
+    note: Callable[[str], None],
+) -> list[dict[str, Any]]:
+    """Each point's almost-sure check (:func:`almost_sure_check`): the analytic lambda, one
+    fixed ensemble of ``run['paths']`` paths for all points, the verdicts."""
+    exact = [analytic_lyapunov(s, a) for s, a in zip(subjects, refs, strict=True)]
+    note(f"almost-sure exponent: {len(subjects)} points x {run['paths']} paths")
+    mc = mc_lyapunov(subjects, seed=seed, **run)
+    quiet = {**run, "progress": False}
+    return [
+        almost_sure_check(s, r, a, quiet, seed, scale)
+        for s, r, a in zip(subjects, mc, exact, strict=True)
+    ]
