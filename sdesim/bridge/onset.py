@@ -26,7 +26,7 @@ import numpy as np
 
 from analytic._validate import ParameterError, check_int
 from sdesim.bridge.synchrony import SynchronyModel, critical_pedestrians_theory
-from sdesim.bridge.synchrony_paths import CrowdRun, simulate_crowd
+from sdesim.bridge.synchrony_paths import CrowdRun, simulate_crowds
 
 __all__ = [
     "RESAMPLES",
@@ -193,18 +193,20 @@ def crowd_sweep(
     over paths) rises above the incoherent level by ``threshold``.
 
     ``t_end_s`` [s] (default 600) and ``dt_s`` [s] (default 0.02): the runs' length and step.
-    One seed per crowd (``seed + k``).
+    One seed per crowd (``seed + k``); every crowd runs at the largest one's width
+    (:func:`~sdesim.bridge.synchrony_paths.simulate_crowds`).
     """
     from scipy import stats
 
     t_end_s = 600.0 if t_end_s is None else t_end_s
     crowd = _sweep_crowds(m, pedestrians)
     t0 = time.perf_counter()
-    runs = []
-    for k, n in enumerate(crowd):
-        runs.append(simulate_crowd(m, n, paths=paths, t_end_s=t_end_s, dt_s=dt_s, seed=seed + k))
-        if progress is not None:
-            progress(f"synchrony: {n} walkers")
+    # every crowd in one compiled program, at the largest crowd's width (the others padded
+    # with walkers that neither push nor listen): one compilation for the whole sweep
+    seeds = [seed + k for k in range(len(crowd))]
+    runs = simulate_crowds(m, crowd, seeds=seeds, paths=paths, t_end_s=t_end_s, dt_s=dt_s)
+    if progress is not None:
+        progress(f"synchrony: {len(crowd)} crowds, {crowd[0]}-{crowd[-1]} walkers")
     late = np.stack([late_excess(r) for r in runs])  # (crowds, paths)
     ex = [float(v.mean()) for v in late]
     t = stats.t.ppf(0.975, max(1, paths - 1))
