@@ -231,6 +231,7 @@ def comfort_panel(ax: Any, r: BridgeReport, points: int = 120) -> None:
     ax.axvline(
         b.pedestrians, color="k", ls="--", lw=1, label=f"crowd in the file, {b.pedestrians:.0f}"
     )
+    _fragility_medians(ax, r, right)
     ax.set_xlim(0, right)
     ax.set_ylim(0, 1.0)
     ax.set_xlabel("walkers on the span", fontsize=SMALL)
@@ -239,6 +240,20 @@ def comfort_panel(ax: Any, r: BridgeReport, points: int = 120) -> None:
     ax.set_title(f"(b) {b.mode}: response as the crowd grows", fontsize=9, loc="left", pad=18)
     ax.legend(fontsize=SMALL, loc="lower right", framealpha=0.9)
     _traffic_axis(ax, r, right)
+
+
+def _fragility_medians(ax: Any, r: BridgeReport, right: float) -> None:
+    """Each class's fragility median (random crowds, the lognormal fit's theta) on its limit:
+    the stationary curve is the mean crowd's, the medians those of crowds drawn walker by
+    walker, so the two sit apart by what the walkers' spread does."""
+    fr = r.fragility
+    if fr is None or fr.mode != r.bridge.mode or not fr.fits:
+        return
+    label = "fragility: crowd at P = 50 % (random crowds)"
+    for (_, limit, _), fit in zip(fr.limits, fr.fits, strict=True):
+        if fit.fitted and fit.n_50pct < right:
+            ax.plot([fit.n_50pct], [limit], "|", ms=14, mew=2, color="#0072B2", label=label)
+            label = "_nolegend_"
 
 
 def _traffic_axis(ax: Any, r: BridgeReport, right: float) -> None:
