@@ -253,7 +253,7 @@ class Crowds:
     natural_rad_s : Omega_i [rad/s].
     phase0 : Theta_i at t = 0, uniform [rad].
     mass_kg, damping_n_s_m, stiffness_n_m, omega_rad_s : per crowd, M_N, B + sum c_i phi_i^2,
-        K and sqrt(K / M_N).
+        K (one for all, or one a crowd) and sqrt(K / M_N).
     phi, walker_damping_n_s_m, gait_hz : phi_i, c_i and f_i (for the record and the tests).
     """
 
@@ -263,7 +263,7 @@ class Crowds:
     phase0: np.ndarray
     mass_kg: np.ndarray
     damping_n_s_m: np.ndarray
-    stiffness_n_m: float
+    stiffness_n_m: float | np.ndarray
     omega_rad_s: np.ndarray
     phi: np.ndarray
     walker_damping_n_s_m: np.ndarray

@@ -71,11 +71,12 @@ GRID_POINTS = 20
 #: (and of an observed onset): past every model's, the most pessimistic's by far.
 GRID_REACH = 1.25
 #: Draws of the estimated inputs for the epistemic band: 8 Latin-hypercube draws put one in
-#: each eighth of every input's range, and cost 8 fine passes of 32 crowds (a third of the
-#: run); their range covers 7/9 of an input's spread on average.
+#: each eighth of every input's range, and cost 8 fine passes of 16 crowds (about as much as
+#: the main run); their range covers 7/9 of an input's spread on average.
 EPISTEMIC_SAMPLES = 8
-#: Crowds a size at each input draw: the first batch of the main run (its tails settle there).
-EPISTEMIC_CROWDS = 32
+#: Crowds a size at each input draw: 16 put a fit's median within some 5 % (its sampling
+#: spread with 4-6 informative sizes), a tenth of what the inputs' ranges move it.
+EPISTEMIC_CROWDS = 16
 
 
 def default_grid(critical: list[float], points: int = GRID_POINTS) -> tuple[int, ...]:

@@ -1,7 +1,7 @@
 """Where the fragility curves' crowds are run (docs/bridge.md, fragility): an adaptive grid of
 crowd sizes, a stopping rule per size, and the runs packed so that few programs compile.
 
-1. A coarse pass, :data:`COARSE_POINTS` sizes from ``top / 40`` to ``top`` (:func:`coarse_sizes`) (``top`` the default grid's end: :data:`sdesim.bridge.fragility.GRID_REACH` times
+1. A coarse pass, :data:`COARSE_POINTS` sizes from ``top / 25`` to ``top`` (:func:`coarse_sizes`) (``top`` the default grid's end: :data:`sdesim.bridge.fragility.GRID_REACH` times
    the largest critical crowd), :data:`COARSE_CROWDS` crowds each, locates each class's median
    crowd m (the share past its limit reaching 1/2, interpolated in ln N).
 2. A fine pass, :data:`FINE_POINTS` sizes a constant factor apart over
@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from analytic._validate import ParameterError
 from analytic.bridge.fragility import (
     Crowds,
     FragilityInputs,
@@ -49,13 +50,15 @@ __all__ = [
     "TRANSITION",
     "Runner",
     "coarse_sizes",
+    "exceedances",
+    "run_parts",
     "epistemic_fits",
     "fine_sizes",
     "medians",
     "settled",
 ]
 
-#: Sizes of the coarse pass: five rungs of the walker ladder over the factor 40 below the top
+#: Sizes of the coarse pass: five rungs of the walker ladder over the factor 25 below the top
 #: (a factor 2-2.5 apart), which locate a median to within the fine pass's span of 10.
 COARSE_POINTS = 5
 #: Crowds a coarse size: a median located to a step of the coarse grid needs only the side of
@@ -87,13 +90,14 @@ def settled(peaks: np.ndarray, limits: Sequence[float]) -> bool:
 
 def coarse_sizes(top: float, points: int = COARSE_POINTS) -> tuple[int, ...]:
     """The coarse pass's sizes: ``points`` rungs of the padded-walker ladder
-    (:func:`sdesim.bridge.fragility_paths.padded_walkers`) spread evenly from ``top / 40`` to
+    (:func:`sdesim.bridge.fragility_paths.padded_walkers`) spread evenly from ``top / 25`` to
     the first rung at or past ``top`` [walkers]: a rung is a crowd with no idle walker, and
-    its program is one the fine pass compiles anyway."""
+    its program is often one the fine pass compiles anyway.  The fine pass reaches down to a
+    fifth of the median, so a median within the coarse span is found down to ``top / 125``."""
     rungs = [padded_walkers(1)]
     while rungs[-1] < top:
         rungs.append(padded_walkers(rungs[-1] + 1))
-    usable = [r for r in rungs if r >= top / 40.0] or rungs[-1:]
+    usable = [r for r in rungs if r >= top / 25.0] or rungs[-1:]
     pick = np.unique(np.round(np.linspace(0, len(usable) - 1, min(points, len(usable)))))
     return tuple(usable[int(j)] for j in pick)
 
@@ -149,29 +153,8 @@ class Runner:
         return draw_crowds(self.bridge, replace(self.inputs, crowds=crowds), n, rng)
 
     def run(self, parts: list[Crowds], seed: int) -> list[np.ndarray]:
-        """The peaks of each of ``parts``, the parts grouped by padded walker count (the
-        phase noise's paths keyed by ``seed`` and their place in the group)."""
-        out: list[np.ndarray] = [np.empty(0)] * len(parts)
-        width = [padded_walkers(c.force_n.shape[1]) for c in parts]
-        for w in sorted(set(width)):
-            group = [j for j, x in enumerate(width) if x == w]
-            stacked = stack_crowds([parts[j] for j in group], w)
-            peak, _ = peak_accelerations(
-                stacked,
-                t_end_s=self.inputs.t_end_s,
-                dt_s=self.inputs.dt_s,
-                alpha_rad=self.inputs.alpha_rad,
-                gamma=self.inputs.gamma,
-                seed=seed,
-                dtype=self.dtype,
-                devices=self.devices,
-                cap_m_s2=self.cap,
-                walkers=w,
-            )
-            ends = np.cumsum([0] + [parts[j].force_n.shape[0] for j in group])
-            for j, a, b in zip(group, ends[:-1], ends[1:], strict=True):
-                out[j] = peak[a:b]
-        return out
+        """The peaks of each of ``parts`` (:func:`run_parts`)."""
+        return run_parts([(self, c) for c in parts], seed)
 
     def sizes(
         self,
@@ -197,6 +180,40 @@ class Runner:
         return peaks
 
 
+def run_parts(parts: list[tuple[Runner, Crowds]], seed: int) -> list[np.ndarray]:
+    """The peaks of each ``(runner, crowds)`` of ``parts``, the parts grouped by padded
+    walker count, one call a group: runners that differ in their mode's damping, walkers or
+    phase lag (an input sample each) share a call, as long as their run's length, step,
+    phase noise and cap are one (the compiled program's).  The phase noise's paths are keyed
+    by ``seed`` and their place in the group."""
+    (first, _), out = parts[0], [np.empty(0)] * len(parts)
+    inp = first.inputs
+    same = {(r.inputs.t_end_s, r.inputs.dt_s, r.inputs.gamma, r.cap, r.dtype) for r, _ in parts}
+    if len(same) != 1:
+        raise ParameterError("run_parts: the runs must share t_end_s, dt_s, gamma and the cap")
+    width = [padded_walkers(c.force_n.shape[1]) for _, c in parts]
+    for w in sorted(set(width)):
+        group = [j for j, x in enumerate(width) if x == w]
+        sizes = [parts[j][1].force_n.shape[0] for j in group]
+        alpha = np.repeat([parts[j][0].inputs.alpha_rad for j in group], sizes)
+        peak, _ = peak_accelerations(
+            stack_crowds([parts[j][1] for j in group], w),
+            t_end_s=inp.t_end_s,
+            dt_s=inp.dt_s,
+            alpha_rad=alpha,
+            gamma=inp.gamma,
+            seed=seed,
+            dtype=first.dtype,
+            devices=first.devices,
+            cap_m_s2=first.cap,
+            walkers=w,
+        )
+        ends = np.cumsum([0, *sizes])
+        for j, a, b in zip(group, ends[:-1], ends[1:], strict=True):
+            out[j] = peak[a:b]
+    return out
+
+
 def exceedances(peaks: list[np.ndarray], limits: Sequence[float]) -> np.ndarray:
     """Crowds past each limit at each size, shape ``(limits, sizes)``."""
     return np.array([[int(np.sum(p > lim)) for p in peaks] for lim in limits], dtype=int)
@@ -216,15 +233,20 @@ def epistemic_fits(
 ) -> tuple[EpistemicBand, ...]:
     """Each class's spread of the lognormal fit over ``samples`` draws of the estimated inputs
     (:func:`analytic.bridge.fragility.input_samples`), ``crowds`` crowds at each of ``sizes``
-    a draw (no second batch), the fit at its maximum (no bootstrap)."""
+    a draw (no second batch; all draws run together, :func:`run_parts`), the fit at its
+    maximum (no bootstrap)."""
     seed = read_fragility(bf, mode).seed
     keys, _, files = input_samples(bf, mode, samples, seed)
-    fits: list[list[tuple[float, float, str]]] = [[] for _ in limits]
+    parts = []
     for s, f in enumerate(files):
         b, inputs = model_bridge(f.mode(mode), read_fragility(f, mode), model)
-        peaks = Runner(b, inputs, limits, dtype, devices).sizes(sizes, crowds, tag=8 + s)
-        k = exceedances(peaks, limits)
-        m = np.array([p.size for p in peaks])
+        run = Runner(b, inputs, limits, dtype, devices)
+        parts += [(run, run.draw(n, crowds, (8 + s, 0))) for n in sizes]
+    peaks = run_parts(parts, seed + 32)  # every draw's crowds in one call a walker count
+    fits: list[list[tuple[float, float, str]]] = [[] for _ in limits]
+    for s in range(len(files)):
+        mine = peaks[s * len(sizes) : (s + 1) * len(sizes)]
+        k, m = exceedances(mine, limits), np.array([p.size for p in mine])
         for i in range(len(limits)):
             fits[i].append(fit_lognormal(sizes, k[i], m))
     return tuple(EpistemicBand.of(f, keys, crowds) for f in fits)

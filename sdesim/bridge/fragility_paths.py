@@ -48,6 +48,7 @@ __all__ = [
     "BLOCK",
     "CAP_M_S2",
     "LADDER_RATIO",
+    "LADDER_START",
     "PAD",
     "SEGMENT",
     "FragilityProgram",
@@ -73,11 +74,15 @@ CAP_M_S2 = 8.0
 #: (5 s at dt = 0.02 s) make the check's cost nothing beside the steps, and lose at most 5 s of
 #: a block's run once its last crowd froze.
 SEGMENT = 250
-#: The padded walker counts rise by this factor (rounded up to :data:`PAD`): 8, 16, 24, 40, 64,
-#: 96, 144, ...  A compiled program costs about a second on a CPU, a padded walker a share of
-#: a step; at 1.5 a crowd carries 20 % idle walkers on average and a run from 8 to 300 walkers
-#: compiles 8 programs (a factor 2 would save two compilations for 30 % idle walkers).
+#: The padded walker counts rise by this factor (rounded up to :data:`PAD`) from
+#: :data:`LADDER_START`: 24, 40, 64, 96, 144, 216, 328, ...  A compiled program costs about a
+#: second on a CPU, a padded walker a share of a step; at 1.5 a crowd carries 20 % idle
+#: walkers on average and a run from 8 to 300 walkers compiles 6 programs (a factor 2 would
+#: save one compilation for 30 % idle walkers).
 LADDER_RATIO = 1.5
+#: The least padded walker count: crowds of up to 24 walkers cost little however padded
+#: (a tenth of a second for 32 crowds over 300 s), and two programs fewer compile.
+LADDER_START = 24
 
 
 @dataclass(frozen=True)
@@ -180,9 +185,10 @@ def _path(p: FragilityProgram) -> Callable[[Any, Array, Array], tuple[Array, Arr
 
 
 def padded_walkers(n: int) -> int:
-    """The walkers a crowd of ``n`` is padded to: the least of the ladder 8, then each
-    :data:`LADDER_RATIO` times the last rounded up to :data:`PAD`, that holds ``n``."""
-    w = PAD
+    """The walkers a crowd of ``n`` is padded to: the least of the ladder
+    :data:`LADDER_START`, then each :data:`LADDER_RATIO` times the last rounded up to
+    :data:`PAD`, that holds ``n``."""
+    w = LADDER_START
     while w < n:
         w = PAD * math.ceil(w * LADDER_RATIO / PAD)
     return w
@@ -193,30 +199,19 @@ def stack_crowds(parts: list[Crowds], walkers: int | None = None) -> Crowds:
     largest crowd's) with idle walkers: no force, no coupling, phi 0, at rest."""
     n = max(c.force_n.shape[1] for c in parts) if walkers is None else walkers
 
-    def cat(name: str, fill: float) -> np.ndarray:
+    def cat(name: str) -> np.ndarray:
         arrays = [getattr(c, name) for c in parts]
-        if arrays[0].ndim == 1:
+        if arrays[0].ndim == 1:  # one a crowd
             return np.concatenate(arrays)
-        return np.concatenate(
-            [np.pad(a, ((0, 0), (0, n - a.shape[1])), constant_values=fill) for a in arrays]
-        )
+        # an idle walker: zero force, coupling, frequency, phase, shape, damping and gait
+        return np.concatenate([np.pad(a, ((0, 0), (0, n - a.shape[1]))) for a in arrays])
 
-    stiff = {c.stiffness_n_m for c in parts}
-    if len(stiff) != 1:
-        raise ParameterError("stack_crowds: the crowds must be on one mode (one stiffness)")
-    fills = dict(
-        force_n=0.0,
-        coupling_per_m_s=0.0,
-        natural_rad_s=0.0,
-        phase0=0.0,
-        phi=0.0,
-        walker_damping_n_s_m=0.0,
-        gait_hz=0.0,
-        mass_kg=0.0,
-        damping_n_s_m=0.0,
-        omega_rad_s=0.0,
-    )
-    return Crowds(stiffness_n_m=stiff.pop(), **{k: cat(k, v) for k, v in fills.items()})
+    names = ("force_n", "coupling_per_m_s", "natural_rad_s", "phase0", "mass_kg",
+             "damping_n_s_m", "omega_rad_s", "phi", "walker_damping_n_s_m", "gait_hz")  # fmt: skip
+    stiff = np.concatenate(
+        [np.broadcast_to(c.stiffness_n_m, c.mass_kg.shape) for c in parts]
+    )  # one a crowd: input samples may move the mode's stiffness
+    return Crowds(stiffness_n_m=stiff, **{k: cat(k) for k in names})
 
 
 def _params(
@@ -240,7 +235,7 @@ def _params(
         "sin0": walkers(np.sin(crowds.phase0), 0.0),
         "mass": crowds.mass_kg.astype(dtype),
         "damping": crowds.damping_n_s_m.astype(dtype),
-        "stiffness": np.full(k, crowds.stiffness_n_m, dtype=dtype),
+        "stiffness": np.broadcast_to(crowds.stiffness_n_m, (k,)).astype(dtype),
         "omega": crowds.omega_rad_s.astype(dtype),
         "path": np.arange(k, dtype=np.uint32),  # the noise's key: the crowd's own index
         "cos_alpha": np.cos(alpha).astype(dtype),

@@ -123,7 +123,7 @@ def test_a_size_is_settled_when_every_class_is_none_or_all():
 
 def test_the_grid_puts_most_sizes_between_a_fifth_and_twice_the_median():
     coarse = coarse_sizes(310.0)
-    assert coarse[0] <= 310 / 40 * 1.1 and coarse[-1] >= 310 and len(coarse) == 5
+    assert 310 / 25 <= coarse[0] <= 2 * 310 / 25 and coarse[-1] >= 310 and len(coarse) == 5
     shares = np.array([[0, 0.1, 0.9, 1, 1], [0, 0, 0.4, 1, 1], [0, 0, 0.2, 1, 1]])
     m = medians(coarse, shares)
     assert coarse[1] < m[0] < coarse[2] and m[0] < m[1] < m[2] < coarse[3]

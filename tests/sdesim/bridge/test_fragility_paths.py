@@ -129,10 +129,10 @@ def test_a_crowd_padded_or_stacked_with_a_larger_one_keeps_its_peak():
     small, big = _crowds(k=2, n=5, seed=1), _crowds(k=2, n=20, seed=2)
     alone, _ = peak_accelerations(small, t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA)
     both, _ = peak_accelerations(
-        stack_crowds([small, big]), t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA, walkers=24
+        stack_crowds([small, big]), t_end_s=10.0, dt_s=0.02, alpha_rad=ALPHA, walkers=40
     )
     # idle walkers add zeros to the sums: equal to the last bits of a longer reduction
     np.testing.assert_allclose(both[:2], alone, rtol=1e-12)
-    assert [padded_walkers(n) for n in (1, 8, 9, 17, 25, 41)] == [8, 8, 16, 24, 40, 64]
+    assert [padded_walkers(n) for n in (1, 8, 24, 25, 41, 65)] == [24, 24, 24, 40, 64, 96]
     with pytest.raises(ParameterError, match="walkers = 12"):
         peak_accelerations(big, t_end_s=1.0, dt_s=0.02, alpha_rad=ALPHA, walkers=12)
