@@ -30,30 +30,8 @@ __all__ = [
     "write_bridge_pages",
 ]
 
-_CLASS_COLOURS = ("tab:green", "tab:orange", "tab:red")
-_MODEL_STYLE = {
-    "arup": ("tab:purple", "--"),
-    "synchrony": ("tab:brown", "-."),
-    "synchrony_damped": ("k", "-"),
-    "macdonald": ("tab:cyan", ":"),
-}
 #: The models a tornado is drawn for (the others are in the JSON).
 TORNADO_MODELS = ("arup", "combined", "synchrony", "synchrony_damped", "macdonald")
-
-
-def _critical_lines(ax: Any, r: BridgeReport, top: float) -> None:
-    """The selected mode's critical crowds (vertical lines) and observed onset (a band)."""
-    i = r.file.mode_names.index(r.bridge.mode)
-    by = r.by_model[i] if r.by_model else {}
-    for m, (colour, ls) in _MODEL_STYLE.items():
-        n = by.get(m, math.nan)
-        if math.isfinite(n) and n <= top:
-            what = "this model's closed form" if m == "synchrony_damped" else "critical crowd"
-            ax.axvline(n, color=colour, ls=ls, lw=1, label=f"{what}: {m} ({n:.0f})")
-    for row in r.onsets.rows if r.onsets is not None else ():
-        if row.mode == r.bridge.mode:
-            o = row.observed
-            ax.axvspan(o.stable, o.unstable, color="0.6", alpha=0.35, lw=0, label="observed onset")
 
 
 #: The fragility page's classes: Okabe and Ito's colour-blind-safe palette (bluish green,
