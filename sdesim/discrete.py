@@ -185,27 +185,73 @@ def _rate_of(
     dt: float,
     k_max: int,
 ) -> float:
-    """One point's rate from its map's Fourier coefficients ``s_j`` (shape ``(J, s, s)``)."""
+    """One point's rate from its map's Fourier coefficients ``s_j`` (shape ``(J, s, s)``):
+    ``log(rho) / dt``, rho the largest modulus of the eigenvalues of the recursion's matrix,
+    taken in its real form (:func:`real_form`), all of them by LAPACK's dense solver."""
+    big = recursion_matrix(s_j, js, sch, law, Omega, gamma, dt, k_max)
+    rho = np.max(np.abs(np.linalg.eigvals(real_form(big, s_j.shape[-1], k_max))))
+    return float(np.log(rho) / dt)
+
+
+def recursion_matrix(
+    s_j: np.ndarray,
+    js: np.ndarray,
+    sch: Scheme,
+    law: Noise | None,
+    Omega: float,
+    gamma: float,
+    dt: float,
+    k_max: int,
+) -> np.ndarray:
+    """The truncated recursion's matrix (module docstring), ``(s (2K + 1))`` square, modes
+    ``k = -K ... K`` in blocks of ``s``: block ``(k, k + j)`` is
+    ``f_k((1 - a) h) f_{k+j}(a h) S_j``.  Each block is one product, set once (no two ``j``
+    share a block), so the numbers are those of a sum over ``j`` block by block."""
     phi = (law or GaussianNoise()).characteristic
     a = sch.eval_fraction
     assert a is not None
+    ks = np.arange(-k_max, k_max + 1)
 
-    def f(m: Any, tau: float) -> Any:
-        return np.exp(1j * m * Omega * tau) * phi(m * gamma * np.sqrt(tau))
+    def f(tau: float) -> np.ndarray:
+        return np.exp(1j * ks * Omega * tau) * phi(ks * gamma * np.sqrt(tau))
 
     size, modes = s_j.shape[-1], 2 * k_max + 1
-    big = np.zeros((size * modes, size * modes), dtype=complex)
-    for row, k in enumerate(range(-k_max, k_max + 1)):
-        for j, sj in zip(js, s_j, strict=True):
-            m = k + j
-            if abs(m) > k_max:
-                continue
-            col = m + k_max
-            big[size * row : size * (row + 1), size * col : size * (col + 1)] += (
-                f(k, (1 - a) * dt) * f(m, a * dt) * sj
-            )
-    rho = np.max(np.abs(np.linalg.eigvals(big)))
-    return float(np.log(rho) / dt)
+    row, which = np.meshgrid(np.arange(modes), np.arange(len(js)), indexing="ij")
+    col = row + np.asarray(js)[which]  # the block of mode m = k + j
+    inside = (col >= 0) & (col < modes)
+    row, which, col = row[inside], which[inside], col[inside]
+    blocks = np.zeros((modes, size, modes, size), dtype=complex)
+    blocks[row, :, col, :] = (f((1 - a) * dt)[row] * f(a * dt)[col])[:, None, None] * s_j[which]
+    return blocks.reshape(size * modes, size * modes)
+
+
+def real_form(big: np.ndarray, size: int, k_max: int) -> np.ndarray:
+    """The recursion's matrix in the real coordinates ``(U_0, Re U_k, Im U_k)``, ``k >= 1``:
+    similar to ``big``, so with its eigenvalues, and real, so that LAPACK's real solver finds
+    them (about half the time of the complex one at 183 wide).
+
+    The moments are real, so ``U_{-k} = conj(U_k)``, and the matrix keeps that: block
+    ``(-k, -m)`` is the conjugate of ``(k, m)`` (``S_{-j} = conj(S_j)``,
+    ``f_{-m} = conj(f_m)``).  With ``U_{+-m} = a_m +- i b_m``,
+    ``U'_k = A_k0 U_0 + sum_m (A_km + A_k,-m) a_m + i (A_km - A_k,-m) b_m``; its real and
+    imaginary parts for ``k >= 0`` (the imaginary part of ``U'_0`` is 0) are the rows."""
+    b = big.reshape(2 * k_max + 1, size, 2 * k_max + 1, size)
+    up = k_max + np.arange(k_max + 1)  # the rows of k >= 0
+    m_up, m_down = k_max + np.arange(1, k_max + 1), k_max - np.arange(1, k_max + 1)
+    zero = b[up][:, :, k_max]  # (K + 1, s, s): the column of U_0
+    plus = b[up][:, :, m_up] + b[up][:, :, m_down]  # (K + 1, s, K, s)
+    minus = b[up][:, :, m_up] - b[up][:, :, m_down]
+    n0, n1 = size * (k_max + 1), size * k_max
+    top = np.concatenate(
+        [zero.real.reshape(n0, size), plus.real.reshape(n0, n1), -minus.imag.reshape(n0, n1)],
+        axis=1,
+    )
+    low = np.concatenate(
+        [zero.imag[1:].reshape(n1, size), plus.imag[1:].reshape(n1, n1)]
+        + [minus.real[1:].reshape(n1, n1)],
+        axis=1,
+    )
+    return np.concatenate([top, low], axis=0)
 
 
 def scheme_growth_rate(

@@ -95,3 +95,70 @@ def test_noise_law_enters_the_recursion():
     g = scheme_growth_rate("euler", *p, noise="gaussian")
     t = scheme_growth_rate("euler", *p, noise="three-point")
     assert g != t and abs(g - t) < 1e-4 * abs(g)
+
+
+def _dense_reference_rate(scheme, eta, omega, b, Omega, gamma, dt, k_max=30):
+    """The rate the slow way: the recursion's matrix block by block in a double loop, and the
+    spectral radius from the complex solver on that matrix itself."""
+    from sdesim.discrete import second_moment_map, step_maps
+    from sdesim.schemes import Params, resolve
+
+    sch, law = resolve(scheme, "auto", gamma)
+    params = Params(*(np.array([float(p)]) for p in (eta, omega, b, Omega, gamma, 0.0)))
+    degree = 2 * sch.phase_degree
+    samples = 1 << (2 * degree + 1).bit_length()
+    angles = 2 * np.pi * np.arange(samples) / samples
+    s = second_moment_map(step_maps(sch, params, 2, dt, np.array([Omega]), angles))[0]
+    js = np.arange(-degree, degree + 1)
+    s_j = np.einsum("js,sab->jab", np.exp(-1j * np.outer(js, angles)), s) / samples
+    a, phi = sch.eval_fraction, law.characteristic
+
+    def f(m, tau):
+        return np.exp(1j * m * Omega * tau) * phi(m * gamma * np.sqrt(tau))
+
+    big = np.zeros((3 * (2 * k_max + 1),) * 2, dtype=complex)
+    for row, k in enumerate(range(-k_max, k_max + 1)):
+        for j, sj in zip(js, s_j, strict=True):
+            if abs(k + j) <= k_max:
+                col = k + j + k_max
+                big[3 * row : 3 * row + 3, 3 * col : 3 * col + 3] += (
+                    f(k, (1 - a) * dt) * f(k + j, a * dt) * sj
+                )
+    return float(np.log(np.max(np.abs(np.linalg.eigvals(big)))) / dt)
+
+
+@pytest.mark.parametrize("scheme", ["default", "strang", "euler"])
+@pytest.mark.parametrize(("gamma", "omega", "b"), [(0.1, 0.5, 0.1), (1.0, 1.0, 0.3)])
+def test_the_real_form_gives_the_dense_complex_radius(scheme, gamma, omega, b):
+    # the matrix built at once, its eigenvalues from its real similar form: the same radius
+    # to rounding (log rho within 1e-13; 1e-14 seen), against the matrix built block by block
+    # and solved as it stands
+    dt = 0.05
+    want = _dense_reference_rate(scheme, ETA, omega, b, 1.0, gamma, dt)
+    got = scheme_growth_rate(scheme, ETA, omega, b, 1.0, gamma, dt)
+    assert abs(got - want) * dt < 1e-13
+
+
+def test_the_recursion_matrix_is_built_block_by_block():
+    from sdesim.discrete import real_form, recursion_matrix
+    from sdesim.schemes import resolve
+
+    sch, law = resolve("default", "auto", 0.5)
+    rng = np.random.default_rng(3)
+    js = np.arange(-2, 3)
+    s_j = rng.standard_normal((5, 3, 3)) + 1j * rng.standard_normal((5, 3, 3))
+    s_j = (s_j + np.conj(s_j[::-1])) / 2  # the coefficients of a real map: S_-j = conj(S_j)
+    big = recursion_matrix(s_j, js, sch, law, 0.9, 0.5, 0.05, 4)
+    a, k = sch.eval_fraction, np.arange(-4, 5)
+
+    def f(tau):
+        return np.exp(1j * k * 0.9 * tau) * law.characteristic(k * 0.5 * np.sqrt(tau))
+
+    # block (k, k + j) = f_k((1 - a) h) f_{k+j}(a h) S_j: here k = -3, j = 2
+    want = f((1 - a) * 0.05)[1] * f(a * 0.05)[3] * s_j[4]
+    np.testing.assert_allclose(big[3:6, 9:12], want, rtol=1e-14)
+    assert np.all(big[0:3, 12:15] == 0)  # j = 4 is beyond the degree
+    rho = np.max(np.abs(np.linalg.eigvals(big)))
+    real = real_form(big, 3, 4)
+    assert real.dtype == float and real.shape == big.shape
+    assert np.max(np.abs(np.linalg.eigvals(real))) == pytest.approx(rho, rel=1e-13)
