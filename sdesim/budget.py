@@ -146,9 +146,10 @@ class Drifts:
     thirds_se: tuple[float, float]
 
 
-def _ls_slope(t: np.ndarray, y: np.ndarray) -> float:
+def _ls_slopes(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The least-squares slope on ``t`` of every row of ``y`` (shape ``(rows, len(t))``)."""
     tc = t - t.mean()
-    return float((y - y.mean()) @ tc / (tc @ tc))
+    return ((y - y.mean(axis=1, keepdims=True)) @ tc) / (tc @ tc)
 
 
 def transient_ratios(
@@ -162,6 +163,7 @@ def transient_ratios(
     ``e^{-x s}``; its slopes over the window, its halves and its thirds (split as
     :func:`sdesim.slopes.halves` and :func:`sdesim.slopes.thirds` split the mask) give ``B``,
     ``D`` and the thirds' differences. ``R = B / D``, ``rho`` the ratio of the differences.
+    Every ``x``'s curve is one row of a matrix, its slopes one product a sub-window.
     """
     from sdesim.slopes import MIN_THIRDS, halves, thirds
 
@@ -170,19 +172,14 @@ def transient_ratios(
     s = (t - t[0]) / (t[-1] - t[0])
     full = np.ones(t.size, dtype=bool)
     h1, h2 = halves(full)
-    th = thirds(full)
-    rho, ratio = np.empty(xs.size), np.empty(xs.size)
-    for i, x in enumerate(xs):
-        y = -np.expm1(-x * s) / x
-        bias = _ls_slope(t, y)
-        drift = _ls_slope(t[h1], y[h1]) - _ls_slope(t[h2], y[h2])
-        ratio[i] = bias / drift
-        if t.size < MIN_THIRDS:  # thirds too short to hold a slope: no ratio to read
-            rho[i] = np.nan
-            continue
-        st = [_ls_slope(t[m], y[m]) for m in th]
-        rho[i] = (st[1] - st[2]) / (st[0] - st[1])
-    return xs, rho, ratio
+    y = -np.expm1(-xs[:, None] * s) / xs[:, None]  # (x, t)
+    bias = _ls_slopes(t, y)
+    drift = _ls_slopes(t[h1], y[:, h1]) - _ls_slopes(t[h2], y[:, h2])
+    ratio = bias / drift
+    if t.size < MIN_THIRDS:  # thirds too short to hold a slope: no ratio to read
+        return xs, np.full(xs.size, np.nan), ratio
+    st = [_ls_slopes(t[m], y[:, m]) for m in thirds(full)]
+    return xs, (st[1] - st[2]) / (st[0] - st[1]), ratio
 
 
 def window_part(drifts: Drifts, t: np.ndarray) -> tuple[float, str]:

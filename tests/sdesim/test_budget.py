@@ -47,6 +47,31 @@ def test_the_ratios_fall_from_two_to_their_limit():
     assert np.all((rho > 0) & (rho < 1))
 
 
+def _one_slope(t: np.ndarray, y: np.ndarray) -> float:
+    tc = t - t.mean()
+    return float((y - y.mean()) @ tc / (tc @ tc))
+
+
+@pytest.mark.parametrize("size", [5, 7, 8, 13, 200])
+def test_the_ratios_are_those_of_each_curve_fitted_alone(size):
+    # the reference: every x's model curve fitted on its own, sub-window by sub-window
+    from sdesim.slopes import MIN_THIRDS, halves, thirds
+
+    t = np.sort(np.random.default_rng(size).uniform(0.0, 100.0, size))
+    xs, rho, ratio = transient_ratios(t)
+    full = np.ones(size, dtype=bool)
+    for x, r_got, q_got in zip(xs, rho, ratio, strict=True):
+        y = -np.expm1(-x * (t - t[0]) / (t[-1] - t[0])) / x
+        d = [_one_slope(t[m], y[m]) for m in halves(full)]
+        # the same sums in another order: within a few eps of the difference's scale
+        assert q_got == pytest.approx(_one_slope(t, y) / (d[0] - d[1]), rel=1e-12)
+        if size < MIN_THIRDS:
+            assert np.isnan(r_got)
+            continue
+        s = [_one_slope(t[m], y[m]) for m in thirds(full)]
+        assert r_got == pytest.approx((s[1] - s[2]) / (s[0] - s[1]), rel=1e-12)
+
+
 @pytest.mark.parametrize("x", [1.5, 3.0, 8.0, 20.0])
 def test_the_window_part_is_the_bias_of_a_transient_of_the_model(x):
     curve = _transient(x)
