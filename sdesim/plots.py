@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 __all__ = [
     "B_LABEL",
     "bmin_text",
+    "plot_almost_sure",
     "plot_chart",
     "plot_spectrum",
     "plot_system_chart",
@@ -200,3 +201,36 @@ def spectrum_panel(r: Any, ax: Any) -> None:
     ax.set_xlabel("moment order p")
     ax.set_ylabel(r"$\Lambda(p)$ = growth rate of E|x|$^p$ [1/s]")
     ax.legend(fontsize=7, loc="upper left")
+
+
+def plot_almost_sure(ax: Any, least: Any, top: float, *, shade: bool = True) -> Any:
+    """The almost-sure boundary lambda = 0 over a chart drawn by :func:`plot_chart` or
+    :func:`plot_system_chart` (``least``: :class:`analytic.almost_sure_plane.AlmostSureLeast`):
+    the curve carried to the window's top, the region above it shaded darker (there both
+    criteria say unstable; between the two curves the system is mean-square unstable but
+    almost-surely stable), its least value marked, and the legend redrawn with both."""
+    from matplotlib.patches import Patch
+
+    c = least.curve
+    y = np.where(c.found, np.asarray(c.y_crit, dtype=float), np.nan)
+    xs, ys = _curve_to_top(np.asarray(c.x_values, dtype=float), y, top)
+    inside = np.isfinite(ys)
+    if shade:
+        ax.fill_between(xs, np.where(inside, ys, top), top, where=inside, color="0.55", lw=0)
+    what = (
+        f"Galerkin J = {c.truncation[0]}, M = {c.truncation[1]}"
+        if c.method == "angular"
+        else c.method
+    )
+    ax.plot(xs, ys, "-", color="tab:blue", lw=1.4, label=rf"almost-sure, $\lambda$ = 0 ({what})")
+    if least.y_min is not None:
+        ax.plot(
+            [least.x_at], [least.y_min], "s", mfc="none", mec="tab:blue", clip_on=False,
+            zorder=4, label=f"least almost-sure {least.y_min:.4g}",
+        )  # fmt: skip
+    handles, labels = ax.get_legend_handles_labels()
+    if shade:
+        handles += [Patch(color="0.8"), Patch(color="0.55")]
+        labels += ["mean-square unstable only", "unstable by both criteria"]
+    ax.legend(handles, labels, loc="upper right", fontsize=6, framealpha=0.85)
+    return ax

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from analytic._validate import ParameterError
+from sdesim.cli import criterion as C
 from sdesim.cli.flags import add_common, add_physics, number
 from sdesim.cli.output import Printed, echo, wrote
 
@@ -70,6 +71,7 @@ def add_bmin(sub: Any) -> None:
     p.add_argument("--b-max", type=number("b-max"), default=1.0)
     _axes(p)
     _truncation(p)
+    C.add_criterion(p, "mean-square", "the boundary whose least value is sought")
     add_common(p)
     p.set_defaults(handler=bmin)
 
@@ -77,9 +79,12 @@ def add_bmin(sub: Any) -> None:
 def bmin(a: argparse.Namespace) -> Printed:
     from analytic import b_min, least_critical
 
+    C.refuse(a)
     if a.family is not None:
         least = least_critical(a.family, **_plane(a), truncation=a.truncation)
-        return Printed(least, after={"system": _family_info(a.family)})
+        extra = C.almost_sure_system(a, least.curve) if C.wanted(a) else None
+        after = {"system": _family_info(a.family), **C.keys(a, extra)}
+        return Printed(least, after=after, notes=C.notes(extra))
 
     r = b_min(
         a.eta,
@@ -89,7 +94,15 @@ def bmin(a: argparse.Namespace) -> Printed:
         b_range=(0.0, a.b_max),
         truncation=a.truncation,
     )
-    return Printed(r, before=echo(a, "eta", "Omega", "gamma"))
+    extra = C.almost_sure_eq8(a, r.curve) if C.wanted(a) else None
+    before = echo(a, "eta", "Omega", "gamma")
+    return Printed(r, before=before, after=C.keys(a, extra), notes=C.notes(extra))
+
+
+#: The default chart draws the mean-square boundary alone: on the paper's grid (161 omegas,
+#: gamma = 0.5) the almost-sure one makes the chart 4.5 times as slow (4.6 s against 20.6 s,
+#: one sitting on 2 cores; docs/moments.md), more than the 3x a default may cost (issue 28).
+CHART_DEFAULT = "mean-square"
 
 
 def add_chart(sub: Any) -> None:
@@ -114,6 +127,7 @@ def add_chart(sub: Any) -> None:
     )
     _axes(p)
     _truncation(p)
+    C.add_criterion(p, CHART_DEFAULT, "the boundary drawn")
     add_common(p)
     p.set_defaults(handler=chart)
 
@@ -126,12 +140,16 @@ def _family_info(family: Any) -> dict[str, Any]:
 def _system_chart(a: argparse.Namespace) -> Printed:
     from analytic import system_chart
     from sdesim._io import provenance, save_figure, write_csv
-    from sdesim.plots import plot_system_chart, plt
+    from sdesim.plots import plot_almost_sure, plot_system_chart, plt
 
     plane = _plane(a)
+    C.refuse(a)
     c = system_chart(a.family, **plane, rates=a.rates, truncation=a.truncation)
+    extra = C.almost_sure_system(a, c.curve) if C.wanted(a) else None
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     plot_system_chart(c, ax, title=a.family.name)
+    if extra is not None:
+        plot_almost_sure(ax, extra, float(c.grid_y[-1]))
     fig.tight_layout()
     save_figure(fig, a.out, dpi=150)
     plt.close(fig)
@@ -140,8 +158,8 @@ def _system_chart(a: argparse.Namespace) -> Printed:
         columns = {a.x: c.curve.x_values, f"{a.y}_crit": c.curve.y_crit, "found": c.curve.found}
         write_csv(a.data, columns, meta)
     files = {"out": str(a.out), "data": str(a.data) if a.data else None}
-    after = {**meta, "system": _family_info(a.family)}
-    return Printed(c, before=files, after=after, notes=wrote(files))
+    after = {**meta, "system": _family_info(a.family), **C.keys(a, extra)}
+    return Printed(c, before=files, after=after, notes=C.notes(extra) + wrote(files))
 
 
 def chart(a: argparse.Namespace) -> Printed:
@@ -160,7 +178,8 @@ def chart(a: argparse.Namespace) -> Printed:
         truncation=a.truncation,
         rates=a.rates,
     )
-    _draw(c, a.out)
+    extra = C.almost_sure_eq8(a, c.curve) if C.wanted(a) else None
+    _draw(c, a.out, extra)
     meta = provenance(
         **echo(a, "eta", "Omega", "gamma", "omega_range", "b_range"),
         method=c.curve.method,
@@ -170,16 +189,20 @@ def chart(a: argparse.Namespace) -> Printed:
         columns = ("omega", "b_crit", "found", "confirmed")
         write_csv(a.data, {k: getattr(c.curve, k) for k in columns}, meta)
     files = {"out": str(a.out), "data": str(a.data) if a.data else None}
-    return Printed(c, before=files, after=meta, notes=wrote(files))
+    after = {**meta, **C.keys(a, extra)}
+    return Printed(c, before=files, after=after, notes=C.notes(extra) + wrote(files))
 
 
-def _draw(c: Any, path: Path) -> None:
-    """The chart as a figure file (:func:`sdesim.plots.plot_chart` on one panel)."""
+def _draw(c: Any, path: Path, extra: Any = None) -> None:
+    """The chart as a figure file (:func:`sdesim.plots.plot_chart` on one panel, the
+    almost-sure boundary over it where ``extra`` holds it)."""
     from sdesim._io import save_figure
-    from sdesim.plots import plot_chart, plt
+    from sdesim.plots import plot_almost_sure, plot_chart, plt
 
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     plot_chart(c, ax)
+    if extra is not None:
+        plot_almost_sure(ax, extra, float(c.grid_b[-1]))
     fig.tight_layout()
     save_figure(fig, path, dpi=150)
     plt.close(fig)
