@@ -385,3 +385,25 @@ def walkers_other_modes() -> str:
         hz = b.model.omega / (2 * math.pi)
         rows.append(f"| {b.mode}, {hz:.2g} Hz | {crowd(by[laws[0]])} | {crowd(by[laws[1]])} |")
     return "\n".join(rows)
+
+
+# -- the moment Lyapunov spectrum (docs/moments.md) ------------------------------------------
+SPECTRUM_POINT = (0.005, 0.5, 0.1, 1.0, 0.5)
+
+
+@generator("moment-spectrum")
+def moment_spectrum_block() -> str:
+    """Lambda(p) at the benchmark point by the angle-phase eigenproblem at the p's of
+    docs/figures/moment-spectrum.png, lambda and delta, each with its truncation (seconds)."""
+    from analytic import lyapunov_exponent, moment_lyapunov, stability_index
+
+    rows = ["| p | Lambda(p) [1/s] | truncation (J, M) |", "|---|---|---|"]
+    for p in (-2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 4.0, 6.0):
+        r = moment_lyapunov(SPECTRUM_POINT, p)
+        rows.append(f"| {p:g} | {r.moment_exponent:+.5e} | {r.convergence.truncation} |")
+    lam = lyapunov_exponent(SPECTRUM_POINT)
+    delta = stability_index(SPECTRUM_POINT)
+    rows.append(f"| lambda = Lambda'(0) | {lam.lyapunov:+.5e} | {lam.convergence.truncation} |")
+    rows.append(f"| delta: Lambda(delta) = 0 | {delta.stability_index:.5f} | "
+                f"{delta.convergence.truncation} |")  # fmt: skip
+    return "\n".join(rows)
