@@ -10,18 +10,21 @@ one, :math:`y_{ms}`: :math:`\Lambda` is convex with :math:`\Lambda(0) = 0`, so
 it is almost-surely stable.  Hence :math:`y_{as} \ge y_{ms}` (the first loss of almost-sure
 stability lies at or above the first loss of mean-square stability), :math:`\lambda(y_{ms}) \le
 0`, and where the window holds no mean-square loss it holds no almost-sure one either.  Above
-:math:`y_{ms}` a scan at a coarse truncation brackets the first sign change of
-:math:`\lambda`, the bracket is widened by one scan step each way, and Brent's method finds
-the root at the chart's converged truncation; the root's two ends (``xtol`` apart) are then
-confirmed at a truncation raised in both directions.
+:math:`y_{ms}` a scan at a coarse truncation finds the first sign change of :math:`\lambda`,
+the secant method refines it at the chart's truncation (Brent's method on a bracket of one
+scan step where the secant does not settle), and the root is confirmed at the truncation raised
+in both directions (J by half, at least 2; M by half, at least 4): :math:`\lambda` there is
+zero at the root to its slope times ``xtol``.
 
-The chart's truncation is settled once, where the eigenfunction is hardest to resolve (the
-window's top at its ends and middle in x), by :func:`analytic.lyapunov_exponent`'s own
-adaptive settling; the confirmation at each root says where it was not enough.  Where
-:math:`\mathcal{L}_p` is affine in y (eq. 8's b: :math:`A(\psi) = A_0 + b\,A_1(\psi)` with
-:math:`A_0` free of b, so the normal coordinates are too), the Galerkin matrices are built
-twice per x and combined, :math:`L(y) = L(y_1) + (y - y_1)(L(y_2) - L(y_1))/(y_2 - y_1)`,
-checked at a third y to rounding; otherwise they are built at each y.
+Each x's truncation comes from :func:`analytic.lyapunov_exponent`'s own adaptive settling at
+a few points where the roots are expected (:func:`chart_truncations`); a root whose
+confirmation fails is found again at the truncation settled at it.  The Galerkin matrix
+:math:`L_0^H + e_0 e_0^T` is a fixed sparsity pattern per truncation, its values linear in the
+operator's coefficients (:class:`_Assembly`: built once, filled per point by one
+``bincount``).  Where the coefficients h, g are affine in y (eq. 8's b:
+:math:`A(\psi) = A_0 + b\,A_1(\psi)` with :math:`A_0` free of b, so the normal coordinates
+are too), the operator at y is interpolated from two built ones, checked at a third y to
+rounding; otherwise it is built at each y.
 
 At gamma = 0 every path grows like the top Floquet exponent, :math:`\lambda = \Lambda(2)/2`,
 and the almost-sure boundary is the mean-square one exactly.
@@ -43,7 +46,7 @@ from scipy.optimize import brentq
 from analytic.systems.angular import AngularOperator, angular_operator
 from analytic.systems.system import LinearSystem
 
-__all__ = ["AlmostSureCurve", "almost_sure_curve", "chart_truncation"]
+__all__ = ["AlmostSureCurve", "almost_sure_curve", "chart_truncations"]
 
 Truncation = tuple[int, int]
 Matrices = tuple[sp.csc_array, sp.csc_array]
@@ -53,6 +56,12 @@ Matrices = tuple[sp.csc_array, sp.csc_array]
 MIN_COARSE = (3, 8)
 #: Matrices built at two y are affine in y to this relative size (rounding of the build).
 AFFINE_RTOL = 1e-11
+#: The chart's truncation is settled at this many x's of the mean-square curve, at this many
+#: times its depth: the almost-sure root sits 1.2-1.45 times above the mean-square one on eq.
+#: (8)'s charts at gamma = 0.1-0.5 (measured), so 1.5 reaches past most of it; a root above fails its confirmation and is found
+#: again at its own settled truncation.
+SETTLE_AT = 7
+ROOT_FACTOR = 1.5
 #: The secant's first step from the coarse root, as a share of the bracket (the coarse root is
 #: within about that of the converged one), and its most steps (it converges superlinearly:
 #: three or four from there).
@@ -78,7 +87,8 @@ class AlmostSureCurve:
         truncation.
     y_range : (float, float)
     truncation : (int, int)
-        The chart's (J, M) (:mod:`analytic.systems.angular`); the scan's is half that.
+        The largest (J, M) used along the curve (:mod:`analytic.systems.angular`; each x's
+        own is :func:`chart_truncations`'); the scan's is half of each.
     method : str
         ``'angular'`` (the Galerkin problem), or ``'floquet'`` at gamma = 0 (the mean-square
         curve, exactly).
@@ -206,22 +216,45 @@ class _Line:
         return self.cache[(keys, t)].lyapunov(op)
 
 
-def chart_truncation(
+def chart_truncations(
     system_at: Callable[[float, float], LinearSystem],
-    x_window: tuple[float, float],
-    y_top: float,
-) -> Truncation:
-    """The chart's (J, M): the largest each of :func:`analytic.lyapunov_exponent`'s settled
-    truncations at the window's top, at its two ends and middle in x (the eigenfunction's
-    harmonics grow with the parametric term's depth)."""
+    xs: np.ndarray,
+    y_ms: np.ndarray,
+    top: float,
+) -> list[Truncation]:
+    """The (J, M) of each x: :func:`analytic.lyapunov_exponent`'s settled truncation at
+    :data:`SETTLE_AT` x's spread over the mean-square curve, each at
+    ``min(top, ROOT_FACTOR y_ms)`` where the almost-sure root is expected, and at each x the
+    larger, in each direction, of its two neighbouring settled ones.  The eigenfunction's
+    harmonics grow with the depth and vary along the curve (eq. 8 at gamma = 0.5: (4, 16) in
+    the principal tongue, (9, 16) at omega = 2, against (28, 16) at omega = 2, b = 1), so one
+    truncation for the whole chart, the largest, would cost most x's several times more.  A
+    root outside that reach fails its confirmation and is found again at its own settled
+    truncation (:func:`almost_sure_curve`)."""
     from analytic.systems.spectrum2d import lyapunov_exponent
 
-    x0, x1 = x_window
-    J, M = 0, 0
-    for x in (x0, 0.5 * (x0 + x1), x1):
-        t = lyapunov_exponent(system_at(x, y_top)).convergence.truncation
-        J, M = max(J, t[0]), max(M, t[1])
-    return J, M
+    have = np.flatnonzero(np.isfinite(y_ms))
+    if have.size == 0:
+        return [MIN_COARSE] * len(xs)
+    at = np.unique(have[np.linspace(0, have.size - 1, SETTLE_AT).round().astype(int)])
+    settled = []
+    for i in at:
+        y = min(top, ROOT_FACTOR * float(y_ms[i]))
+        settled.append(lyapunov_exponent(system_at(float(xs[i]), y)).convergence.truncation)
+    out = []
+    for i in range(len(xs)):
+        k = int(np.searchsorted(at, i))
+        near = [settled[j] for j in (k - 1, k) if 0 <= j < len(at)]
+        out.append((max(t[0] for t in near), max(t[1] for t in near)))
+    return out
+
+
+def _settled(system_at: Callable[[float], LinearSystem], y: float, t: Truncation) -> Truncation:
+    """The truncation lambda settles at (x, y), at least t."""
+    from analytic.systems.spectrum2d import lyapunov_exponent
+
+    s = lyapunov_exponent(system_at(y), t).convergence.truncation
+    return max(s[0], t[0]), max(s[1], t[1])
 
 
 def _coarse(t: Truncation) -> Truncation:
@@ -329,7 +362,8 @@ def almost_sure_curve(
         The mean-square critical y at each x (NaN where none in the window): the bracket's
         lower end, by :math:`\\lambda \\le \\Lambda(2)/2`.
     truncation : (int, int), optional
-        The Galerkin (J, M); default :func:`chart_truncation`.
+        The Galerkin (J, M) at every x; default each x's :func:`chart_truncations`.  A root that fails its
+        confirmation is found again at the truncation settled at it.
     n_scan : int
         Points of the coarse scan from y_ms to the window's top.
     xtol : float, optional
@@ -342,7 +376,12 @@ def almost_sure_curve(
     xs = np.atleast_1d(np.asarray(xs, dtype=float))
     y0, top = float(y_range[0]), float(y_range[1])
     tol = 1e-6 * (top - y0) if xtol is None else float(xtol)
-    t = truncation or chart_truncation(system_at, (float(xs[0]), float(xs[-1])), top)
+    y_ms = np.asarray(y_ms, dtype=float)
+    ts = (
+        [truncation] * len(xs)
+        if truncation is not None
+        else chart_truncations(system_at, xs, y_ms, top)
+    )
     y_crit = np.full(xs.shape, np.nan)
     confirmed = np.zeros(xs.shape, dtype=bool)
     cache: dict[Any, _Assembly] = {}
@@ -350,7 +389,14 @@ def almost_sure_curve(
         if not math.isfinite(y_ms[i]):
             confirmed[i] = True  # mean-square stable on the whole window: so almost-surely
             continue
-        line = _Line(functools.partial(system_at, float(x)), cache, (0.5 * top, top))
+        at = functools.partial(system_at, float(x))
+        line = _Line(at, cache, (0.5 * top, top))
+        t = ts[i]
         y_crit[i], confirmed[i] = _root_at(line, float(y_ms[i]), top, t, n_scan, tol)
+        if not confirmed[i] and math.isfinite(y_crit[i]):  # again at its own truncation
+            own = _settled(at, float(y_crit[i]), t)
+            ts[i] = own
+            y_crit[i], confirmed[i] = _root_at(line, float(y_ms[i]), top, own, n_scan, tol)
     found = np.isfinite(y_crit)
-    return AlmostSureCurve(xs, y_crit, found, confirmed, (y0, top), t, "angular")
+    largest = (max(t[0] for t in ts), max(t[1] for t in ts))
+    return AlmostSureCurve(xs, y_crit, found, confirmed, (y0, top), largest, "angular")
