@@ -29,7 +29,7 @@ spread).  The modal equation of one crowd is
 M_N = M + sum_i m_p,i phi_i^2, and its critical crowd is eq. (S2) of
 :mod:`analytic.bridge.models` (``synchrony_damped``).
 
-The walkers' damping law is the model's (:func:`model_bridge`): the forcing is always the
+The walkers' damping law is the model's (:func:`fragility_model`): the forcing is always the
 synchrony model's phase-locking walkers (no other model has a forcing), and each model of
 :data:`analytic.bridge.models.MODELS` names the damping they carry beside it.  The
 epistemic band redraws the curves over :func:`input_samples`, the estimated inputs drawn
@@ -47,7 +47,7 @@ import numpy as np
 from analytic._validate import ParameterError, check_int, check_positive, check_real
 from analytic.bridge.comfort import COMFORT_CLASSES
 from analytic.bridge.macdonald_crowd import crowd_coefficients
-from analytic.bridge.models import MODELS
+from analytic.bridge.models import model_bridge
 from analytic.bridge.reader import BridgeFile, bridge_file_from_dict
 from analytic.bridge.run_inputs import SynchronyLaw
 from analytic.bridge.site import Bridge
@@ -64,7 +64,7 @@ __all__ = [
     "clopper_pearson",
     "draw_crowds",
     "input_samples",
-    "model_bridge",
+    "fragility_model",
     "read_fragility",
 ]
 
@@ -97,26 +97,15 @@ MODEL_LAWS = {
 NOT_SAMPLED = ("crowd.pedestrians",)
 
 
-def model_bridge(b: Bridge, inputs: FragilityInputs, model: str) -> tuple[Bridge, FragilityInputs]:
-    """The mode ``b`` and fragility inputs with the walkers' damping of ``model`` (one of
-    :data:`analytic.bridge.models.MODELS`, :data:`MODEL_LAWS`): ``arup``, ``combined``,
-    ``synchrony_damped``: the file's constant k (``walker_model = "constant-k"``);
-    ``macdonald``: Macdonald's law per walker with the file's kappa; ``macdonald_relative`` /
-    ``macdonald_absolute``: kappa 0 / 1; ``synchrony``: no walkers' damping (k = 0, no
-    spread).  Its closed form is eq. (S2) on the returned mode's ``crowd_mode()``."""
-    if model not in MODELS:
-        raise ParameterError(f"model = {model!r} is not allowed: must be one of {MODELS}")
-    if model == "synchrony":
-        return replace(b, walker_model="constant-k", pedestrian_k=0.0), replace(
-            inputs, k_sd_n_s_m=0.0
-        )
-    if model.startswith("macdonald"):
-        kappa = {"macdonald_relative": 0.0, "macdonald_absolute": 1.0}.get(
-            model, b.walkers.absolute_share
-        )
-        walkers = replace(b.walkers, absolute_share=kappa)
-        return replace(b, walker_model="macdonald", walkers=walkers), inputs
-    return replace(b, walker_model="constant-k"), inputs
+def fragility_model(
+    b: Bridge, inputs: FragilityInputs, model: str
+) -> tuple[Bridge, FragilityInputs]:
+    """The mode ``b`` with the walkers' damping law of ``model``
+    (:func:`analytic.bridge.models.model_bridge`) and the fragility inputs to match: the
+    synchrony model alone has no walkers' damping, so no spread of k either.  Its closed form
+    is eq. (S2) on the returned mode's ``crowd_mode()``."""
+    out = model_bridge(b, model)
+    return out, replace(inputs, k_sd_n_s_m=0.0) if model == "synchrony" else inputs
 
 
 def comfort_limits() -> tuple[tuple[str, float, str], ...]:

@@ -5,7 +5,7 @@ intervals, and an epistemic band over the estimated inputs.
 
 Per crowd size, random crowds (:func:`analytic.bridge.fragility.draw_crowds`: the walkers'
 positions, masses, gaits and damping from the file's laws, the damping law the ``model``'s,
-:func:`analytic.bridge.fragility.model_bridge`) each run once from rest for ``t_end_s``
+:func:`analytic.bridge.fragility.fragility_model`) each run once from rest for ``t_end_s``
 (:func:`sdesim.bridge.fragility_paths.peak_accelerations`: the synchrony model with the
 walkers' damping, on the driver's engine); the share of crowds whose peak exceeds a limit is
 the probability, its interval Clopper-Pearson's.  The sizes and how many crowds each gets are
@@ -34,7 +34,7 @@ from analytic.bridge.fragility import (
     FragilityInputs,
     clopper_pearson,
     comfort_limits,
-    model_bridge,
+    fragility_model,
     read_fragility,
 )
 from analytic.bridge.lognormal import REPLICATES, EpistemicBand, LognormalFit, lognormal_fit
@@ -362,7 +362,7 @@ def fragility_curves(
     replicates; ``progress`` shows a bar (stderr) over the crowd sizes."""
     from tqdm.auto import tqdm
 
-    b, inputs = model_bridge(bf.mode(mode), read_fragility(bf, mode), model)
+    b, inputs = fragility_model(bf.mode(mode), read_fragility(bf, mode), model)
     theory = synchrony_damped_critical_pedestrians(b.crowd_mode(), inputs)
     limits = comfort_limits()
     started = time.perf_counter()

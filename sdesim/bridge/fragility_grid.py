@@ -32,8 +32,8 @@ from analytic.bridge.fragility import (
     Crowds,
     FragilityInputs,
     draw_crowds,
+    fragility_model,
     input_samples,
-    model_bridge,
     read_fragility,
 )
 from analytic.bridge.lognormal import EpistemicBand, fit_lognormal
@@ -239,7 +239,7 @@ def epistemic_fits(
     keys, _, files = input_samples(bf, mode, samples, seed)
     parts = []
     for s, f in enumerate(files):
-        b, inputs = model_bridge(f.mode(mode), read_fragility(f, mode), model)
+        b, inputs = fragility_model(f.mode(mode), read_fragility(f, mode), model)
         run = Runner(b, inputs, limits, dtype, devices)
         parts += [(run, run.draw(n, crowds, (8 + s, 0))) for n in sizes]
     peaks = run_parts(parts, seed + 32)  # every draw's crowds in one call a walker count

@@ -121,11 +121,11 @@ def test_the_synchrony_law_without_a_synchrony_table_is_checked(key, value, matc
     ],
 )
 def test_each_model_names_the_walkers_damping_law(model, law, kappa, k):
-    from analytic.bridge.fragility import model_bridge
+    from analytic.bridge.fragility import fragility_model
     from analytic.bridge.models import synchrony_damped_critical_pedestrians
 
     bf = read_bridge_file(NORTH)
-    b, inp = model_bridge(bf.modes[0], replace(read_fragility(bf), k_sd_n_s_m=20.0), model)
+    b, inp = fragility_model(bf.modes[0], replace(read_fragility(bf), k_sd_n_s_m=20.0), model)
     assert (b.walker_model, b.walkers.absolute_share, b.pedestrian_k) == (law, kappa, k)
     assert inp.k_sd_n_s_m == (0.0 if model == "synchrony" else 20.0)
     # everything else is the file's mode
@@ -138,11 +138,11 @@ def test_each_model_names_the_walkers_damping_law(model, law, kappa, k):
 
 
 def test_an_unknown_model_is_refused():
-    from analytic.bridge.fragility import model_bridge
+    from analytic.bridge.fragility import fragility_model
 
     bf = read_bridge_file(NORTH)
     with pytest.raises(ParameterError, match="model = 'hof'"):
-        model_bridge(bf.modes[0], read_fragility(bf), "hof")
+        fragility_model(bf.modes[0], read_fragility(bf), "hof")
 
 
 def test_the_input_samples_fill_each_range_once_per_stratum():

@@ -162,8 +162,9 @@ def test_bridge_fragility_sensitivity_and_design_chart(run_json, cheap_bridge, s
     lo, hi = rows["modes[0].damping_ratio"]["critical_pedestrians"]["arup"]
     assert lo < mode["critical_pedestrians_by_model"]["arup"] < hi
     assert chart.stat().st_size > 10_000 and d["design_chart"] == str(chart)
-    # the PDF's pages: the report, the fragility curves, the tornado and Sobol chart
-    assert len(re.findall(rb"/Type /Page\b(?!s)", pdf.read_bytes())) == 3
+    # the PDF's pages: the report, the fragility curves, the tornado and Sobol chart, the
+    # design chart
+    assert len(re.findall(rb"/Type /Page\b(?!s)", pdf.read_bytes())) == 4
 
 
 @pytest.mark.parametrize(
