@@ -39,16 +39,19 @@ def _fragility(quick: bool) -> dict:
     from analytic.bridge import read_bridge_file
     from analytic.bridge.fragility import read_fragility
     from sdesim.bridge.fragility import crowds_to_pass, default_grid, fragility_curves
-    from sdesim.bridge.fragility_paths import PAD
+    from sdesim.bridge.fragility_paths import padded_walkers
 
     bf = read_bridge_file(NORTH)
     grid = default_grid(crowds_to_pass(bf, None))
     if quick:
         grid = grid[::5]
-    t = timed(lambda: fragility_curves(bf, pedestrians=grid))
+    got = []
+    # the curves alone (no epistemic band), so that the walker-steps are the grid's
+    t = timed(lambda: got.append(fragility_curves(bf, pedestrians=grid, epistemic=0)))
     inputs = read_fragility(bf)
     steps = round(inputs.t_end_s / inputs.dt_s)
-    walkers = sum(n + (-n % PAD) for n in grid) * inputs.crowds
+    fr = got[-1]
+    walkers = sum(padded_walkers(n) * k for n, k in zip(fr.pedestrians, fr.trials, strict=True))
     return dict(
         seconds=t.wall_s,
         sizes=len(grid),
