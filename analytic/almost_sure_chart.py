@@ -56,12 +56,11 @@ Matrices = tuple[sp.csc_array, sp.csc_array]
 MIN_COARSE = (3, 8)
 #: Matrices built at two y are affine in y to this relative size (rounding of the build).
 AFFINE_RTOL = 1e-11
-#: The chart's truncation is settled at this many x's of the mean-square curve, at this many
-#: times its depth: the almost-sure root sits 1.2-1.45 times above the mean-square one on eq.
-#: (8)'s charts at gamma = 0.1-0.5 (measured), so 1.5 reaches past most of it; a root above fails its confirmation and is found
-#: again at its own settled truncation.
+#: The truncations are settled at this many x's of the mean-square curve (each at its
+#: almost-sure root, found on a scan of this many points): a root between them that needs more
+#: fails its confirmation and is found again at its own settled truncation.
 SETTLE_AT = 7
-ROOT_FACTOR = 1.5
+SETTLE_SCAN = 11
 #: The secant's first step from the coarse root, as a share of the bracket (the coarse root is
 #: within about that of the converged one), and its most steps (it converges superlinearly:
 #: three or four from there).
@@ -223,24 +222,27 @@ def chart_truncations(
     top: float,
 ) -> list[Truncation]:
     """The (J, M) of each x: :func:`analytic.lyapunov_exponent`'s settled truncation at
-    :data:`SETTLE_AT` x's spread over the mean-square curve, each at
-    ``min(top, ROOT_FACTOR y_ms)`` where the almost-sure root is expected, and at each x the
+    :data:`SETTLE_AT` x's spread over the mean-square curve, each at its almost-sure root
+    (found at the truncation settled at y_ms, to 1e-4 of the window), and at each x the
     larger, in each direction, of its two neighbouring settled ones.  The eigenfunction's
     harmonics grow with the depth and vary along the curve (eq. 8 at gamma = 0.5: (4, 16) in
     the principal tongue, (9, 16) at omega = 2, against (28, 16) at omega = 2, b = 1), so one
     truncation for the whole chart, the largest, would cost most x's several times more.  A
     root outside that reach fails its confirmation and is found again at its own settled
     truncation (:func:`almost_sure_curve`)."""
-    from analytic.systems.spectrum2d import lyapunov_exponent
 
     have = np.flatnonzero(np.isfinite(y_ms))
     if have.size == 0:
         return [MIN_COARSE] * len(xs)
     at = np.unique(have[np.linspace(0, have.size - 1, SETTLE_AT).round().astype(int)])
-    settled = []
+    settled, cache = [], {}
     for i in at:
-        y = min(top, ROOT_FACTOR * float(y_ms[i]))
-        settled.append(lyapunov_exponent(system_at(float(xs[i]), y)).convergence.truncation)
+        line_at = functools.partial(system_at, float(xs[i]))
+        first = _settled(line_at, float(y_ms[i]), MIN_COARSE)
+        line = _Line(line_at, cache, (0.5 * top, top))
+        root, _ = _root_at(line, float(y_ms[i]), top, first, SETTLE_SCAN, 1e-4 * top)
+        y = root if math.isfinite(root) else top
+        settled.append(_settled(line_at, y, first))
     out = []
     for i in range(len(xs)):
         k = int(np.searchsorted(at, i))
