@@ -235,7 +235,8 @@ def chart_truncations(
     if have.size == 0:
         return [MIN_COARSE] * len(xs)
     at = np.unique(have[np.linspace(0, have.size - 1, SETTLE_AT).round().astype(int)])
-    settled, cache = [], {}
+    settled: list[Truncation] = []
+    cache: dict[Any, _Assembly] = {}
     for i in at:
         line_at = functools.partial(system_at, float(xs[i]))
         first = _settled(line_at, float(y_ms[i]), MIN_COARSE)
