@@ -61,6 +61,9 @@ AFFINE_RTOL = 1e-11
 #: fails its confirmation and is found again at its own settled truncation.
 SETTLE_AT = 7
 SETTLE_SCAN = 11
+#: At most this many raises from (3, 8): (3, 8), (5, 12), (7, 18), (10, 27), (15, 40), (22, 60)
+#: and (33, 90), 67 x 181 unknowns.
+SETTLE_RAISES = 7
 #: The secant's first step from the coarse root, as a share of the bracket (the coarse root is
 #: within about that of the converged one), and its most steps (it converges superlinearly:
 #: three or four from there).
@@ -222,8 +225,8 @@ def chart_truncations(
     top: float,
 ) -> list[Truncation]:
     """The (J, M) of each x: :func:`analytic.lyapunov_exponent`'s settled truncation at
-    :data:`SETTLE_AT` x's spread over the mean-square curve, each at its almost-sure root
-    (found at the truncation settled at y_ms, to 1e-4 of the window), and at each x the
+    :data:`SETTLE_AT` x's spread over the mean-square curve, each the least at which that x's
+    root passes its confirmation (:func:`_chart_settle`), and at each x the
     larger, in each direction, of its two neighbouring settled ones.  The eigenfunction's
     harmonics grow with the depth and vary along the curve (eq. 8 at gamma = 0.5: (4, 16) in
     the principal tongue, (9, 16) at omega = 2, against (28, 16) at omega = 2, b = 1), so one
@@ -238,18 +241,44 @@ def chart_truncations(
     settled: list[Truncation] = []
     cache: dict[Any, _Assembly] = {}
     for i in at:
-        line_at = functools.partial(system_at, float(xs[i]))
-        first = _settled(line_at, float(y_ms[i]), MIN_COARSE)
-        line = _Line(line_at, cache, (0.5 * top, top))
-        root, _ = _root_at(line, float(y_ms[i]), top, first, SETTLE_SCAN, 1e-4 * top)
-        y = root if math.isfinite(root) else top
-        settled.append(_settled(line_at, y, first))
+        line = _Line(functools.partial(system_at, float(xs[i])), cache, (0.5 * top, top))
+        settled.append(_chart_settle(line, float(y_ms[i]), top, MIN_COARSE))
     out = []
     for i in range(len(xs)):
         k = int(np.searchsorted(at, i))
         near = [settled[j] for j in (k - 1, k) if 0 <= j < len(at)]
         out.append((max(t[0] for t in near), max(t[1] for t in near)))
     return out
+
+
+def _chart_settle(line: _Line, y_ms: float, top: float, t: Truncation) -> Truncation:
+    """The least truncation, raised from t in both directions by :func:`_raised`, at which the
+    line's root passes its confirmation (lambda at the raised truncation zero at the root to
+    its slope times the chart's tolerance): settled to what the chart needs, not to
+    :func:`analytic.lyapunov_exponent`'s 1e-11, which asks several more harmonics for
+    digits the root does not use."""
+    xtol = 1e-6 * top
+    for _ in range(SETTLE_RAISES):
+        root, ok = _root_at(line, y_ms, top, t, SETTLE_SCAN, xtol)
+        if ok or not math.isfinite(root):
+            return t
+        t = _raise_where_needed(line, root, t, xtol)
+    return t
+
+
+def _raise_where_needed(line: _Line, root: float, t: Truncation, xtol: float) -> Truncation:
+    """t raised in the direction(s) whose one-sided raise moves lambda at the root by more than
+    its slope times xtol (both where neither alone does)."""
+    up = _raised(t)
+    d = 100 * xtol
+    slope = (line.value(root + d, t) - line.value(root - d, t)) / (2 * d)
+    tol = abs(slope) * xtol + CONFIRM_SLACK
+    here = line.value(root, t)
+    need_a = abs(line.value(root, (up[0], t[1])) - here) > tol
+    need_psi = abs(line.value(root, (t[0], up[1])) - here) > tol
+    if not (need_a or need_psi):
+        return up
+    return (up[0] if need_a else t[0], up[1] if need_psi else t[1])
 
 
 def _settled(system_at: Callable[[float], LinearSystem], y: float, t: Truncation) -> Truncation:
