@@ -281,14 +281,6 @@ def _raise_where_needed(line: _Line, root: float, t: Truncation, xtol: float) ->
     return (up[0] if need_a else t[0], up[1] if need_psi else t[1])
 
 
-def _settled(system_at: Callable[[float], LinearSystem], y: float, t: Truncation) -> Truncation:
-    """The truncation lambda settles at (x, y), at least t."""
-    from analytic.systems.spectrum2d import lyapunov_exponent
-
-    s = lyapunov_exponent(system_at(y), t).convergence.truncation
-    return max(s[0], t[0]), max(s[1], t[1])
-
-
 def _coarse(t: Truncation) -> Truncation:
     return max(MIN_COARSE[0], t[0] // 2), max(MIN_COARSE[1], t[1] // 2)
 
@@ -426,7 +418,7 @@ def almost_sure_curve(
         t = ts[i]
         y_crit[i], confirmed[i] = _root_at(line, float(y_ms[i]), top, t, n_scan, tol)
         if not confirmed[i] and math.isfinite(y_crit[i]):  # again at its own truncation
-            own = _settled(at, float(y_crit[i]), t)
+            own = _chart_settle(line, float(y_ms[i]), top, _raised(t))
             ts[i] = own
             y_crit[i], confirmed[i] = _root_at(line, float(y_ms[i]), top, own, n_scan, tol)
     found = np.isfinite(y_crit)
