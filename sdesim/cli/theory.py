@@ -100,8 +100,10 @@ def bmin(a: argparse.Namespace) -> Printed:
 
 
 #: The default chart draws the mean-square boundary alone: on the paper's grid (161 omegas,
-#: gamma = 0.5) the almost-sure one makes the chart 4.5 times as slow (4.6 s against 20.6 s,
-#: one sitting on 2 cores; docs/moments.md), more than the 3x a default may cost (issue 28).
+#: b in [0, 1], eta = 0.005, Omega = 1) the almost-sure one makes the chart 1.7-1.9 times as
+#: slow at gamma = 0.2-2, but 2.8-3.7 times at gamma = 0.1 (measured in three sittings on 2
+#: shared cores; small gamma needs more harmonics of psi), at or past the 3x a default may
+#: cost (issue 28): ``--criterion both`` draws the two.
 CHART_DEFAULT = "mean-square"
 
 
