@@ -3,9 +3,18 @@ name per thing, with its unit, in one place."""
 
 from __future__ import annotations
 
+import math
 import re
+from typing import Any
 
-__all__ = ["MODEL_NAMES", "TRAFFIC_CLASSES", "input_name", "model_name"]
+__all__ = [
+    "MODEL_NAMES",
+    "TRAFFIC_CLASSES",
+    "crowd_text",
+    "input_name",
+    "model_name",
+    "value_text",
+]
 
 #: Each model of :data:`analytic.bridge.models.MODELS` by name.
 MODEL_NAMES = {
@@ -68,3 +77,13 @@ def input_name(key: str) -> str:
         f" (mode {int(m.group(1)) + 1})" if m else (f" ({table})" if table == "synchrony" else "")
     )
     return name + where
+
+
+def crowd_text(x: float) -> str:
+    """A crowd in text: walkers, ``none`` (no critical crowd: inf) or ``n/a`` (nan)."""
+    return "n/a" if math.isnan(x) else ("none" if math.isinf(x) else f"{x:.0f}")
+
+
+def value_text(x: Any) -> str:
+    """An input's value in text: four digits for a number, the value itself otherwise."""
+    return f"{x:.4g}" if isinstance(x, int | float) and not isinstance(x, bool) else str(x)

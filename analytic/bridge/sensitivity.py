@@ -42,6 +42,7 @@ __all__ = [
     "Sensitivity",
     "SensitivityRow",
     "evaluate",
+    "file_value",
     "input_ranges",
     "one_at_a_time",
     "with_value",
@@ -82,7 +83,7 @@ def _path(key: str) -> tuple[str, int | None, str | None]:
     return m.group("table"), None if index is None else int(index), m.group("name")
 
 
-def _get(data: dict[str, Any], key: str) -> Any:
+def file_value(data: dict[str, Any], key: str) -> Any:
     """The value of ``key`` in the parsed file, or None where the file does not give it."""
     table, index, name = _path(key)
     node: Any = data.get(table)
@@ -178,7 +179,7 @@ def input_ranges(bf: BridgeFile, mode: str | None = None) -> tuple[InputRange, .
         m = other.match(key)
         if m is not None and int(m.group(1)) != i and len(bf.modes) > 1:
             continue
-        value = _get(bf.data, key)
+        value = file_value(bf.data, key)
         out.append(_range(key, bf.defaults.get(key) if value is None else value, own))
     return tuple(out)
 

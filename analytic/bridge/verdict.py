@@ -21,6 +21,7 @@ from typing import Any
 from analytic.bridge.comfort import COMFORT_CLASSES, stationary_response
 from analytic.bridge.headline import Headline
 from analytic.bridge.models import moving_mass, net_damping_rate
+from analytic.bridge.names import crowd_text, value_text
 from analytic.bridge.onsets import ObservedOnset
 from analytic.bridge.run_inputs import SynchronyLaw
 from analytic.bridge.sensitivity import Sensitivity
@@ -77,11 +78,6 @@ class DecidingInput:
 
 def _num(x: float) -> float | None:
     return x if math.isfinite(x) else None
-
-
-def _n(x: float) -> str:
-    """A crowd in text: walkers, ``none`` (no critical crowd) or ``n/a``."""
-    return "n/a" if math.isnan(x) else ("none" if math.isinf(x) else f"{x:.0f}")
 
 
 @dataclass(frozen=True)
@@ -175,12 +171,12 @@ class ModeVerdict:
     def format(self) -> str:
         """Three to five lines: the verdict, the spread, comfort and damping, Hof's two
         readings where they disagree, the inputs to check first."""
-        crit = _n(self.critical_pedestrians)
+        crit = crowd_text(self.critical_pedestrians)
         if self.critical_range is not None:
-            a, b = (_n(c) for c in self.critical_range)
+            a, b = (crowd_text(c) for c in self.critical_range)
             crit += f" ({a}-{b} over the estimated inputs, one at a time)"
         spread = ", ".join(
-            f"{m} {_n(v)}"
+            f"{m} {crowd_text(v)}"
             for m, v in sorted(self.by_model.items(), key=lambda kv: kv[1])
             if not math.isnan(v)
         )
@@ -196,15 +192,11 @@ class ModeVerdict:
         if self.laws_disagree:
             rel, ab = (self.by_model[f"macdonald_{k}"] for k in ("relative", "absolute"))
             lines.append(
-                f"    Hof's two readings DISAGREE: relative velocity (kappa = 0) {_n(rel)}, "
-                f"absolute (kappa = 1) {_n(ab)} against {self.pedestrians:.0f} walkers"
+                f"    Hof's two readings DISAGREE: relative velocity (kappa = 0) {crowd_text(rel)}, "
+                f"absolute (kappa = 1) {crowd_text(ab)} against {self.pedestrians:.0f} walkers"
             )
         lines.append(f"    check first: {_deciding_text(self.deciding)}")
         return "\n".join(lines)
-
-
-def _v(x: Any) -> str:
-    return f"{x:.4g}" if isinstance(x, int | float) and not isinstance(x, bool) else str(x)
 
 
 def _deciding_text(deciding: tuple[DecidingInput, ...]) -> str:
@@ -214,8 +206,8 @@ def _deciding_text(deciding: tuple[DecidingInput, ...]) -> str:
     for d in deciding:
         t = "" if d.total_index is None else f", Sobol total {d.total_index:.2f}"
         cells.append(
-            f"{d.key} = {_v(d.value)} (range {_v(d.low)}-{_v(d.high)}: critical crowd "
-            f"{_n(d.crowds[0])}-{_n(d.crowds[1])}{t})"
+            f"{d.key} = {value_text(d.value)} (range {value_text(d.low)}-{value_text(d.high)}: critical crowd "
+            f"{crowd_text(d.crowds[0])}-{crowd_text(d.crowds[1])}{t})"
         )
     return "; ".join(cells)
 
@@ -372,8 +364,8 @@ class BridgeVerdict:
         lo, hi = g.models_range
         return (
             f"VERDICT {self.bridge}: {_word(self.stable)} with {g.pedestrians:.0f} walkers "
-            f"(mode {g.mode!r}: critical crowd {_n(g.critical_pedestrians)} under the headline "
-            f"model {g.model}, {_n(lo)}-{_n(hi)} over all models); comfort: {self.comfort}"
+            f"(mode {g.mode!r}: critical crowd {crowd_text(g.critical_pedestrians)} under the headline "
+            f"model {g.model}, {crowd_text(lo)}-{crowd_text(hi)} over all models); comfort: {self.comfort}"
         )
 
     def format(self) -> str:

@@ -19,7 +19,14 @@ from matplotlib.ticker import FixedLocator, NullFormatter, ScalarFormatter
 
 from analytic.bridge import COMFORT_CLASSES
 from analytic.bridge.models import MODELS
-from analytic.bridge.names import TRAFFIC_CLASSES, input_name, model_name
+from analytic.bridge.names import (
+    TRAFFIC_CLASSES,
+    crowd_text,
+    input_name,
+    model_name,
+    value_text,
+)
+from analytic.bridge.sensitivity import file_value
 from analytic.bridge.verdict import peak_acceleration
 from sdesim.plots import plt
 
@@ -70,8 +77,8 @@ def verdict_panel(ax: Any, r: BridgeReport) -> None:
         lo, hi = m.models_range
         lines.append(
             f"{m.mode}: {'not judged' if m.stable is None else ('stable' if m.stable else 'UNSTABLE')}"
-            f" with {m.pedestrians:.0f} walkers; critical crowd {_n(m.critical_pedestrians)}"
-            f" (all models {_n(lo)}-{_n(hi)}); comfort {m.comfort}; damping ratio needed "
+            f" with {m.pedestrians:.0f} walkers; critical crowd {crowd_text(m.critical_pedestrians)}"
+            f" (all models {crowd_text(lo)}-{crowd_text(hi)}); comfort {m.comfort}; damping ratio needed "
             f"{m.required_damping_ratio:.3g} (has {m.damping_ratio:.3g})"
             + ("; Hof's two readings disagree" if m.laws_disagree else "")
         )
@@ -79,10 +86,6 @@ def verdict_panel(ax: Any, r: BridgeReport) -> None:
     lines.append(f"headline model: {model_name(h.model)}, {h.reason}.")
     body = "\n".join(textwrap.fill(x, 120, subsequent_indent="    ") for x in lines)
     ax.text(0.02, 0.5, body, fontsize=SMALL + 0.5, va="top", transform=ax.transAxes)
-
-
-def _n(x: float) -> str:
-    return "n/a" if math.isnan(x) else ("none" if math.isinf(x) else f"{x:.0f}")
 
 
 def _interval(r: BridgeReport, model: str) -> tuple[float, float] | None:
@@ -292,9 +295,9 @@ def check_panel(ax: Any, r: BridgeReport) -> None:
     y = 0.92
     for k, d in enumerate(mv.deciding, 1):
         t = "" if d.total_index is None else f", Sobol total index {d.total_index:.2f}"
-        text = f"{k}. {input_name(d.key)} = {_v(d.value)} (UNSOURCED)\n" + textwrap.fill(
-            f"range {_v(d.low)} to {_v(d.high)}: critical crowd {_n(d.crowds[0])} to "
-            f"{_n(d.crowds[1])}{t}",
+        text = f"{k}. {input_name(d.key)} = {value_text(d.value)} (UNSOURCED)\n" + textwrap.fill(
+            f"range {value_text(d.low)} to {value_text(d.high)}: critical crowd {crowd_text(d.crowds[0])} to "
+            f"{crowd_text(d.crowds[1])}{t}",
             62,
             initial_indent="    ",
             subsequent_indent="    ",
@@ -310,10 +313,6 @@ def check_panel(ax: Any, r: BridgeReport) -> None:
         transform=ax.transAxes,
         color="0.3",
     )
-
-
-def _v(x: Any) -> str:
-    return f"{x:.4g}" if isinstance(x, int | float) and not isinstance(x, bool) else str(x)
 
 
 def synchrony_panel(ax: Any, r: BridgeReport) -> None:
@@ -376,8 +375,8 @@ def table_panel(ax: Any, r: BridgeReport) -> None:
                 f"{m.bridge.model.omega / (2 * np.pi):.3f}",
                 f"{mv.damping_ratio:.4f}",
                 f"{mv.pedestrians:.0f}",
-                _n(mv.critical_pedestrians),
-                f"{_n(lo)}-{_n(hi)}",
+                crowd_text(mv.critical_pedestrians),
+                f"{crowd_text(lo)}-{crowd_text(hi)}",
                 f"{mv.required_damping_ratio:.4f}",
                 "-" if mv.stable is False or not math.isfinite(a) else f"{a:.3g}",
                 mv.comfort,
@@ -396,22 +395,15 @@ def table_panel(ax: Any, r: BridgeReport) -> None:
     for (row, _c), cell in t.get_celld().items():
         if row == 0:
             cell.set_height(cell.get_height() * 1.7)
-    values = ", ".join(f"{k} = {_v(_value(r, k))}" for k in r.file.unsourced)
+    values = ", ".join(f"{k} = {value_text(_value(r, k))}" for k in r.file.unsourced)
     note = textwrap.fill("UNSOURCED inputs (estimates, choices, defaults): " + values, 135)
     ax.text(0.0, 0.0, note, fontsize=SMALL, transform=ax.transAxes, va="bottom")
 
 
 def _value(r: BridgeReport, key: str) -> Any:
     """An input's value in the file (the default the reader filled in where it has none)."""
-    node: Any = r.file.data
-    for part in key.replace("]", "").replace("[", ".").split("."):
-        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
-            node = node[int(part)]
-        elif isinstance(node, dict) and part in node:
-            node = node[part]
-        else:
-            return r.bridge.defaults.get(key, "default")
-    return node
+    v = file_value(r.file.data, key)
+    return r.bridge.defaults.get(key, "default") if v is None else v
 
 
 def plot_bridge(report: BridgeReport, path: str | Path | None = None) -> Any:
