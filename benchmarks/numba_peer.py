@@ -69,15 +69,14 @@ def coefficients(dt: float, dtype: str) -> np.ndarray:
     return np.asarray([*vals, math.sin(gs)], dtype=dtype)
 
 
-@cache
-def _kernel():
-    """The compiled loop and its step loop (numba imported here: the module loads without
-    it)."""
-    import numba as nb
+#: xorshift64*'s multiplier (Vigna 2016) and splitmix64's increment.
+_MUL = np.uint64(0x2545F4914F6CDD1D)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 
-    mul = np.uint64(0x2545F4914F6CDD1D)  # xorshift64* (Vigna 2016)
-    golden = np.uint64(0x9E3779B97F4A7C15)
-    lo, hi = np.uint64(_THRESHOLD), np.uint64(65536 - _THRESHOLD)
+
+def _seeding(nb):
+    """A path's generator state and start (numba passed in: the module loads without it)."""
+    golden = _GOLDEN
 
     @nb.njit(inline="always")
     def splitmix(z):
@@ -94,6 +93,14 @@ def _kernel():
             phi = float(z >> np.uint64(11)) * (2.0 * math.pi / 9007199254740992.0)
             th[lane], v[lane] = 1.0, 0.0
             x[lane], y[lane] = math.cos(phi), math.sin(phi)
+
+    return start
+
+
+def _stepping(nb):
+    """The step loop over a block's lanes and the save (numba passed in)."""
+    mul = _MUL
+    lo, hi = np.uint64(_THRESHOLD), np.uint64(65536 - _THRESHOLD)
 
     @nb.njit(inline="always")
     def steps(n, c, s, th, v, x, y):
@@ -133,6 +140,18 @@ def _kernel():
                 out[lane % BATCHES] += math.ldexp(float(a * a + a * b + b * b), octaves[lane])
             r = 1.0 / math.sqrt(x[lane] * x[lane] + y[lane] * y[lane])
             x[lane], y[lane] = x[lane] * r, y[lane] * r
+
+    return steps, save
+
+
+@cache
+def _kernel():
+    """The compiled loop and its step loop (numba imported here: the module loads without
+    it)."""
+    import numba as nb
+
+    start = _seeding(nb)
+    steps, save = _stepping(nb)
 
     @nb.njit(parallel=True, fastmath=False)
     def run(paths, threads, saves, per_save, c, seed, acc):

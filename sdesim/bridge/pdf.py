@@ -139,14 +139,7 @@ def forest_panel(ax: Any, r: BridgeReport) -> None:
     for t, m in zip(ax.get_yticklabels(), models, strict=True):
         if m == v.headline.model:
             t.set_weight("bold")
-    ax.set_xscale("log")
-    left = 0.5 * min([*finite, r.bridge.pedestrians])
-    ax.set_xlim(left, 1.3 * top)
-    ticks = [t for t in (10, 20, 50, 100, 200, 500, 1000, 2000, 5000) if left <= t <= 1.3 * top]
-    ax.xaxis.set_major_locator(FixedLocator(ticks))
-    ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel("critical crowd [walkers on the span], log scale", fontsize=SMALL)
+    _crowd_axis(ax, 0.5 * min([*finite, r.bridge.pedestrians]), 1.3 * top)
     ax.tick_params(labelsize=SMALL)
     ax.set_title(
         f"(a) {r.bridge.mode}: every model's critical crowd", fontsize=9, loc="right", pad=12
@@ -163,6 +156,17 @@ def forest_panel(ax: Any, r: BridgeReport) -> None:
             transform=ax.transAxes,
             va="bottom",
         )
+
+
+def _crowd_axis(ax: Any, left: float, right: float) -> None:
+    """A log axis of crowds from ``left`` to ``right`` with round numbers for ticks."""
+    ax.set_xscale("log")
+    ax.set_xlim(left, right)
+    ticks = [t for t in (10, 20, 50, 100, 200, 500, 1000, 2000, 5000) if left <= t <= right]
+    ax.xaxis.set_major_locator(FixedLocator(ticks))
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel("critical crowd [walkers on the span], log scale", fontsize=SMALL)
 
 
 def _crowd_at(n: np.ndarray, a: np.ndarray, level: float) -> float | None:
@@ -211,6 +215,23 @@ def comfort_panel(ax: Any, r: BridgeReport, points: int = 120) -> None:
             lw=0,
             label="beyond the linear range (unstable)",
         )
+    _class_limits(ax, n, a)
+    ax.axvline(
+        b.pedestrians, color="k", ls="--", lw=1, label=f"crowd in the file, {b.pedestrians:.0f}"
+    )
+    _fragility_medians(ax, r, right)
+    ax.set_xlim(0, right)
+    ax.set_ylim(0, 1.0)
+    ax.set_xlabel("walkers on the span", fontsize=SMALL)
+    ax.set_ylabel("peak lateral acceleration [m/s$^2$]", fontsize=SMALL)
+    ax.tick_params(labelsize=SMALL)
+    ax.set_title(f"(b) {b.mode}: response as the crowd grows", fontsize=9, loc="left", pad=18)
+    ax.legend(fontsize=SMALL, loc="lower right", framealpha=0.9)
+    _traffic_axis(ax, r, right)
+
+
+def _class_limits(ax: Any, n: np.ndarray, a: np.ndarray) -> None:
+    """Each comfort limit named on the axis, and the crowd where the curve ``a(n)`` meets it."""
     for c in COMFORT_CLASSES[:-1]:
         at = _crowd_at(n, a, c.upper)
         short = c.name[c.name.index("(") + 1 : -1]
@@ -231,18 +252,6 @@ def comfort_panel(ax: Any, r: BridgeReport, points: int = 120) -> None:
                 textcoords="offset points",
                 fontsize=SMALL,
             )
-    ax.axvline(
-        b.pedestrians, color="k", ls="--", lw=1, label=f"crowd in the file, {b.pedestrians:.0f}"
-    )
-    _fragility_medians(ax, r, right)
-    ax.set_xlim(0, right)
-    ax.set_ylim(0, 1.0)
-    ax.set_xlabel("walkers on the span", fontsize=SMALL)
-    ax.set_ylabel("peak lateral acceleration [m/s$^2$]", fontsize=SMALL)
-    ax.tick_params(labelsize=SMALL)
-    ax.set_title(f"(b) {b.mode}: response as the crowd grows", fontsize=9, loc="left", pad=18)
-    ax.legend(fontsize=SMALL, loc="lower right", framealpha=0.9)
-    _traffic_axis(ax, r, right)
 
 
 def _fragility_medians(ax: Any, r: BridgeReport, right: float) -> None:
