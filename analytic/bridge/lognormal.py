@@ -215,10 +215,13 @@ def lognormal_fit(
 
     Examples
     --------
+    The maximum of the binomial likelihood (46.44, 0.2460 by Nelder-Mead on the same counts,
+    independently):
+
     >>> n = np.array([20, 30, 40, 50, 60, 80])
     >>> f = lognormal_fit(n, [0, 3, 20, 33, 56, 64], [64] * 6)
     >>> round(f.theta), round(f.beta, 2)
-    (44, 0.27)
+    (46, 0.25)
     >>> lognormal_fit(n, [0, 0, 0, 64, 64, 64], [64] * 6).reason[:11]
     'not fitted:'
     """
