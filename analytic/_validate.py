@@ -76,6 +76,15 @@ def check_real(
 
     The range is ``[lo, hi]``; ``lo_open``/``hi_open`` exclude an end.
     """
+    if type(value) is float or type(value) is int:  # the common scalar, checked without arrays
+        try:
+            v = float(value)
+        except OverflowError:  # a Python integer beyond float's range (10**400)
+            raise _too_large(name, value) from None
+        above = v > lo if lo_open else v >= lo
+        below = v < hi if hi_open else v <= hi
+        if math.isfinite(v) and above and below:
+            return np.asarray(v)
     try:
         arr = np.asarray(value, dtype=float)
     except OverflowError:  # a Python integer beyond float's range (10**400)

@@ -324,6 +324,9 @@ def _per_mass(frequency_hz: Any, population: WalkerPopulation) -> tuple[np.ndarr
     return -h.imag / omega, h.real / omega**2, wf[:, None] * wl[None, :]
 
 
+# a pure function of (f, population), evaluated again and again at the same frequency by a
+# critical crowd's root (the crowd's frequency, then its damping there) and by the studies
+@functools.lru_cache(maxsize=4096)
 def population_force(
     frequency_hz: float, population: WalkerPopulation = DEFAULT_POPULATION
 ) -> PopulationForce:
