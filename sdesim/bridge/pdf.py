@@ -226,7 +226,7 @@ def comfort_panel(ax: Any, r: BridgeReport, points: int = 120) -> None:
     ax.set_ylabel("peak lateral acceleration [m/s$^2$]", fontsize=SMALL)
     ax.tick_params(labelsize=SMALL)
     ax.set_title(f"(b) {b.mode}: response as the crowd grows", fontsize=9, loc="left", pad=18)
-    ax.legend(fontsize=SMALL, loc="lower right", framealpha=0.9)
+    ax.legend(fontsize=SMALL, loc="center right", framealpha=0.9)
     _traffic_axis(ax, r, right)
 
 
@@ -255,13 +255,15 @@ def _class_limits(ax: Any, n: np.ndarray, a: np.ndarray) -> None:
 
 
 def _fragility_medians(ax: Any, r: BridgeReport, right: float) -> None:
-    """Each class's fragility median (random crowds, the lognormal fit's theta) on its limit:
-    the stationary curve is the mean crowd's, the medians those of crowds drawn walker by
-    walker, so the two sit apart by what the walkers' spread does."""
+    """Each class's fragility median (random crowds, the lognormal fit's theta) on its limit.
+    The two share the headline's damping law but not the forcing: the stationary curve is
+    the mean crowd under the paper's coherent force (lambda alpha m g per walker), the medians
+    are crowds drawn walker by walker under the synchrony model's phase-locking force, so
+    they sit apart by the forcing model as well as by the walkers' spread."""
     fr = r.fragility
     if fr is None or fr.mode != r.bridge.mode or not fr.fits:
         return
-    label = "fragility: crowd at P = 50 % (random crowds)"
+    label = "fragility: crowd at P = 50 % (random crowds, synchrony forcing)"
     for (_, limit, _), fit in zip(fr.limits, fr.fits, strict=True):
         if fit.fitted and fit.n_50pct < right:
             ax.plot([fit.n_50pct], [limit], "|", ms=14, mew=2, color="#0072B2", label=label)
