@@ -56,7 +56,7 @@ class Prepared:
     run: Callable[[], np.ndarray]
 
 
-def _grid(t_end: int, dt: float, save_every: float) -> tuple[int, int]:
+def save_grid(t_end: int, dt: float, save_every: float) -> tuple[int, int]:
     """(saves, steps per save) of a run: whole steps between saves, whole saves to ``t_end``."""
     return round(t_end / save_every), round(save_every / dt)
 
@@ -102,7 +102,7 @@ def jax_scan_em(
     """A plain ``lax.scan`` Euler-Maruyama loop with one ``jax.random.normal`` per step, its paths
     split over ``devices`` CPU devices."""
     p = POINT
-    saves, steps = _grid(t_end, dt, save_every)
+    saves, steps = save_grid(t_end, dt, save_every)
 
     def per_device(key, n):
         k0, k1 = jax.random.split(key)
@@ -155,7 +155,7 @@ def jax_scan_em_three_point(
     increments from ``jax.random.bits`` (16 bits a step, one draw per save interval) and a
     polynomial cosine, its paths split over ``devices`` CPU devices."""
     p = POINT
-    saves, steps = _grid(t_end, dt, save_every)
+    saves, steps = save_grid(t_end, dt, save_every)
     thr = 10923  # P(+-a) = thr / 2^16, ~1/6
 
     def per_device(key, n):
@@ -204,7 +204,7 @@ def diffrax_solver(
     import diffrax as dfx
 
     p = POINT
-    saves, _ = _grid(t_end, dt, save_every)
+    saves, _ = save_grid(t_end, dt, save_every)
     levy = dfx.SpaceTimeLevyArea if solver == "shark" else dfx.BrownianIncrement
 
     def one(key):
@@ -379,7 +379,7 @@ def numba_loop(
 ) -> Prepared:
     """A numba ``prange`` loop over batches of paths (one thread per core), per-step normals;
     ``scheme`` 'euler' (Euler-Maruyama) or 'strang' (the Gaussian split step)."""
-    saves, steps = _grid(t_end, dt, save_every)
+    saves, steps = save_grid(t_end, dt, save_every)
 
     def run() -> np.ndarray:
         out = np.zeros((saves + 1, BATCHES), dtype=dtype)
@@ -407,7 +407,7 @@ def numpy_loop(
 ) -> Prepared:
     """Euler-Maruyama vectorised over paths, a Python loop over steps (one core)."""
     p = POINT
-    saves, steps = _grid(t_end, dt, save_every)
+    saves, steps = save_grid(t_end, dt, save_every)
 
     def run() -> np.ndarray:
         rng = np.random.default_rng(seed)

@@ -36,7 +36,7 @@ from functools import cache
 
 import numpy as np
 
-from benchmarks.baselines import Prepared
+from benchmarks.baselines import Prepared, save_grid
 from benchmarks.problem import BATCHES, POINT
 
 __all__ = [
@@ -224,7 +224,7 @@ def numba_default(
     """The peer's run: ``(32, saves + 1)`` batch sums of ``Q`` on the save grid, summed over
     the threads in thread order (the paths in whole blocks, the last one's extra lanes not
     counted)."""
-    saves, per_save = round(t_end / save_every), round(save_every / dt)
+    saves, per_save = save_grid(t_end, dt, save_every)
     c = coefficients(dt, dtype)
 
     def run() -> np.ndarray:
