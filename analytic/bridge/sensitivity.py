@@ -250,6 +250,12 @@ class Sensitivity:
         swings = [(r.range.key, r.swing(model)) for r in self.rows]
         return sorted((s for s in swings if s[1] > NO_SWING), key=lambda s: -s[1])
 
+    def crowds(self, model: str) -> list[float]:
+        """``model``'s critical crowd at the file's values and at both ends of every input's
+        range (``inf``: none; where it does not apply, nothing)."""
+        ends = [c for r in self.rows for c in r.critical_pedestrians.get(model, ())]
+        return [c for c in (self.base.get(model, math.nan), *ends) if not math.isnan(c)]
+
     def most_influential(self, model: str) -> str | None:
         """The input whose range moves ``model`` furthest (None: none moves it)."""
         top = self.ranking(model)

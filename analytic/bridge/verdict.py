@@ -247,35 +247,29 @@ def _deciding(
 ) -> tuple[DecidingInput, ...]:
     """The inputs that move ``model`` most: by Sobol total index where it ran for the model,
     else by one-at-a-time swing."""
-    if sensitivity is None:
+    if sensitivity is None or model not in sensitivity.base:
         return ()
-    key = model if model in sensitivity.base else "macdonald"
     totals: dict[str, float] = next(
-        (dict(zip(s.inputs, s.total_order, strict=True)) for s in sobol or () if s.model == key),
+        (dict(zip(s.inputs, s.total_order, strict=True)) for s in sobol or () if s.model == model),
         {},
     )
     rows = {r.range.key: r for r in sensitivity.rows}
     order = (
         sorted(totals, key=lambda k: -totals[k])
         if totals
-        else [k for k, _ in sensitivity.ranking(key)]
+        else [k for k, _ in sensitivity.ranking(model)]
     )
     out = []
     for k in order[:DECIDING]:
         r = rows[k]
-        ends = r.critical_pedestrians.get(key, (math.nan, math.nan))
+        ends = r.critical_pedestrians.get(model, (math.nan, math.nan))
         out.append(DecidingInput(k, r.range.value, r.range.low, r.range.high, ends, totals.get(k)))
     return tuple(out)
 
 
-def _critical_range(
-    model: str, sensitivity: Sensitivity | None, base: float
-) -> tuple[float, float] | None:
-    if sensitivity is None or model not in sensitivity.base:
-        return None
-    ends = [c for r in sensitivity.rows for c in r.critical_pedestrians.get(model, ())]
-    ends = [c for c in (*ends, base) if not math.isnan(c)]
-    return (min(ends), max(ends))
+def _critical_range(model: str, sensitivity: Sensitivity | None) -> tuple[float, float] | None:
+    crowds = [] if sensitivity is None else sensitivity.crowds(model)
+    return (min(crowds), max(crowds)) if crowds else None
 
 
 def mode_verdict(
@@ -303,7 +297,7 @@ def mode_verdict(
         model=model or "none",
         pedestrians=n,
         critical_pedestrians=crit,
-        critical_range=_critical_range(model, sensitivity, crit) if judged else None,
+        critical_range=_critical_range(model, sensitivity) if judged else None,
         by_model=dict(by_model),
         observed=observed,
         peak_acceleration_m_s2=peak_acceleration(bridge, model, synchrony, n, force_per_walker_n)

@@ -92,10 +92,9 @@ def _interval(r: BridgeReport, model: str) -> tuple[float, float] | None:
     """A model's critical crowd over each estimated input's range, one at a time (None: the
     sensitivity study did not run on the selected mode)."""
     s = r.sensitivity
-    if s is None or s.mode != r.bridge.mode or model not in s.base:
+    if s is None or s.mode != r.bridge.mode:
         return None
-    ends = [c for row in s.rows for c in row.critical_pedestrians.get(model, ())]
-    ends = [c for c in (*ends, s.base[model]) if math.isfinite(c)]
+    ends = [c for c in s.crowds(model) if math.isfinite(c)]
     return (min(ends), max(ends)) if ends else None
 
 
